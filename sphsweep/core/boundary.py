@@ -1,0 +1,130 @@
+"""Walls: the report's clamp-and-damp, and fixed wall particles with extrapolated pressure.
+
+clamp_damp (the report; Müller et al. 2003 §4.5 in spirit): a fluid particle past a wall is put back
+on it, and its normal velocity is reversed and scaled by the wall's damp factor (side walls:
+wall_damp; floor: floor_damp); a speed above v_max is multiplied by velocity_damp.
+
+wall_particles (Adami, Hu & Adams 2012, "A generalized wall boundary condition for smoothed particle
+hydrodynamics", J. Comput. Phys. 231, 7057): layers of fixed particles, at least h thick, fill the
+kernel support behind the wall. Each takes the pressure of the fluid around it, corrected for the
+hydrostatic head between them (static wall, so the wall acceleration term is gravity alone):
+
+    p_w = (Σ_f p_f W_wf + g · Σ_f ρ_f x_wf W_wf) / Σ_f W_wf,    ρ_w = ρ(p_w) by the inverse EOS,
+
+and, for the viscous term, the ghost velocity v_w = −Σ_f v_f W_wf / Σ_f W_wf (no-slip) or +… (free
+slip). Fluid then feels the wall through the ordinary pressure term, which stops it: no fluid particle
+crosses (tests/unit/test_solver.py::test_dam_break_no_leak).
+
+Notes: give the walls ⌈h/dx⌉ layers at the fluid's spacing; a thinner wall lets fast fluid through.
+"""
+
+import numba
+
+from .eos import density
+from .jit import jit, pjit
+from .neighbours import row_ranges, separation, stencil_row
+from .state import FLUID, WALL
+
+
+@pjit
+def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm):
+    """Adami's extrapolated pressure, density and ghost velocity for every wall particle."""
+    x, v, rho, p, kind = pa.x, pa.v, pa.rho, pa.p, pa.kind
+    h2 = prm.h * prm.h
+    sign = -1.0 if prm.no_slip else 1.0
+    for k in numba.prange(n_grid):
+        i = order[k]
+        if kind[i] != WALL:
+            continue
+        c = cell_of[i]
+        cx = c % g.ncx
+        cy = c // g.ncx
+        xi = x[i, 0]
+        yi = x[i, 1]
+        sw = 0.0
+        spw = 0.0
+        srx = 0.0
+        sry = 0.0
+        svx = 0.0
+        svy = 0.0
+        for dyc in range(-1, 2):
+            ry = stencil_row(g, cy, dyc)
+            if ry < 0:
+                continue
+            s0, e0, s1, e1 = row_ranges(cell_start, g, ry, cx)
+            for part in range(2):
+                s = s0 if part == 0 else s1
+                e = e0 if part == 0 else e1
+                for kk in range(s, e):
+                    j = order[kk]
+                    if kind[j] != FLUID:
+                        continue
+                    dx, dy = separation(xi, yi, x[j, 0], x[j, 1], g)
+                    q = h2 - (dx * dx + dy * dy)
+                    if q <= 0.0:
+                        continue
+                    w = q * q * q
+                    sw += w
+                    spw += p[j] * w
+                    srx += rho[j] * dx * w
+                    sry += rho[j] * dy * w
+                    svx += v[j, 0] * w
+                    svy += v[j, 1] * w
+        if sw > 0.0:
+            pw = (spw + prm.gx * srx + prm.gy * sry) / sw
+            if prm.clamp_pressure and pw < 0.0:
+                pw = 0.0
+            p[i] = pw
+            rho[i] = density(pw, prm)
+            v[i, 0] = sign * svx / sw
+            v[i, 1] = sign * svy / sw
+        else:
+            p[i] = 0.0
+            rho[i] = prm.rho0
+            v[i, 0] = 0.0
+            v[i, 1] = 0.0
+
+
+@jit
+def clamp_damp(x, v, kind, active, prm):
+    """The report's walls: clamp positions into the box, reverse and damp normal velocity, cap speed."""
+    for i in range(x.shape[0]):
+        if not active[i] or kind[i] != FLUID:
+            continue
+        if not prm.periodic_x:
+            if x[i, 0] < prm.xmin:
+                x[i, 0] = prm.xmin
+                if v[i, 0] < 0.0:
+                    v[i, 0] = -prm.wall_damp * v[i, 0]
+            elif x[i, 0] > prm.xmax:
+                x[i, 0] = prm.xmax
+                if v[i, 0] > 0.0:
+                    v[i, 0] = -prm.wall_damp * v[i, 0]
+        if not prm.periodic_y:
+            if x[i, 1] < prm.ymin:
+                x[i, 1] = prm.ymin
+                if v[i, 1] < 0.0:
+                    v[i, 1] = -prm.floor_damp * v[i, 1]
+            elif x[i, 1] > prm.ymax:
+                x[i, 1] = prm.ymax
+                if v[i, 1] > 0.0:
+                    v[i, 1] = -prm.wall_damp * v[i, 1]
+        if prm.v_max > 0.0:
+            s2 = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1]
+            if s2 > prm.v_max * prm.v_max:
+                v[i, 0] *= prm.velocity_damp
+                v[i, 1] *= prm.velocity_damp
+
+
+@jit
+def wrap_periodic(x, kind, active, prm):
+    """Bring fluid positions back into [min, max) along periodic axes."""
+    lx = prm.xmax - prm.xmin
+    ly = prm.ymax - prm.ymin
+    for i in range(x.shape[0]):
+        if not active[i] or kind[i] != FLUID:
+            continue
+        if prm.periodic_x:
+            x[i, 0] = prm.xmin + (x[i, 0] - prm.xmin) % lx
+        if prm.periodic_y:
+            x[i, 1] = prm.ymin + (x[i, 1] - prm.ymin) % ly

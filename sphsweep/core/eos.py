@@ -1,0 +1,71 @@
+"""Equations of state p(ρ): the report's ideal gas and Tait's weakly compressible law.
+
+ideal_gas (Müller et al. 2003; the report):  p = k (ρ − ρ0),            sound speed c = √k
+tait (Monaghan 1994; Batchelor 1967):          p = (c0² ρ0 / γ) ((ρ/ρ0)^γ − 1), sound speed c0 at ρ0
+
+Notes: for Tait take c0 ≈ 10 × the largest expected speed (dam break: 10 √(2 g H)); density then
+varies by about 1 %. An optional clamp p ≥ 0 removes the tension that makes particles clump at a
+free surface (tensile instability), at the price of no cohesion.
+"""
+
+import math
+
+import numpy as np
+
+from .jit import jit
+from .params import EOS
+from .state import FLUID
+
+IDEAL_GAS = EOS["ideal_gas"]
+TAIT = EOS["tait"]
+
+
+@jit
+def pressure(rho, prm):
+    """p(ρ) (Pa) for one density (kg/m³), with the clamp if asked for."""
+    if prm.eos == TAIT:
+        p = prm.c0 * prm.c0 * prm.rho0 / prm.gamma * ((rho / prm.rho0) ** prm.gamma - 1.0)
+    else:
+        p = prm.k_gas * (rho - prm.rho0)
+    if prm.clamp_pressure and p < 0.0:
+        p = 0.0
+    return p
+
+
+@jit
+def density(p, prm):
+    """The inverse ρ(p) (kg/m³), used for wall particles whose pressure is extrapolated."""
+    if prm.eos == TAIT:
+        base = 1.0 + prm.gamma * p / (prm.c0 * prm.c0 * prm.rho0)
+        # Beyond −c0²ρ0/γ Tait has no density; such tension is unphysical anyway.
+        if base < 1e-3:
+            base = 1e-3
+        return prm.rho0 * base ** (1.0 / prm.gamma)
+    rho = prm.rho0 + p / prm.k_gas
+    return rho if rho > 1e-3 * prm.rho0 else 1e-3 * prm.rho0
+
+
+@jit
+def sound_speed(prm):
+    """The sound speed of the EOS at rest density (m/s): c0 for Tait, √k for the ideal gas."""
+    if prm.eos == TAIT:
+        return prm.c0
+    return math.sqrt(prm.k_gas)
+
+
+@jit
+def update_pressure(rho, p, kind, active, prm):
+    """p_i = p(ρ_i) for every active fluid particle (walls get theirs from boundary.py)."""
+    for i in range(rho.shape[0]):
+        if active[i] and kind[i] == FLUID:
+            p[i] = pressure(rho[i], prm)
+
+
+def pressure_np(rho, prm):
+    """The slow numpy twin of `pressure`, for tests."""
+    rho = np.asarray(rho, dtype=float)
+    if prm.eos == TAIT:
+        p = prm.c0**2 * prm.rho0 / prm.gamma * ((rho / prm.rho0) ** prm.gamma - 1.0)
+    else:
+        p = prm.k_gas * (rho - prm.rho0)
+    return np.maximum(p, 0.0) if prm.clamp_pressure else p

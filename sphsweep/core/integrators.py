@@ -1,0 +1,145 @@
+"""Time integrators: the report's position scheme, symplectic Euler, kick-drift-kick leapfrog.
+
+Each `*_step` advances the fluid by dt and leaves a, drho consistent with the new state (the forces
+are evaluated once per step; the last evaluation is reused by the next step). `evaluate` is that
+force evaluation: neighbour grid, density, pressure, walls, pair forces.
+
+paper (the report's Algorithm 1; Müller et al. 2003 / Pelfrey's tutorial loop):
+    X_prev = X;  X += dt V + dt²/2 g;  walls;  grid, ρ, p, a = (pressure + viscosity)/ρ at X;
+    X += dt² a;  V = (X − X_prev)/dt;  walls clamp and damp, speed cap.
+symplectic_euler:  V += dt a(X, V);  X += dt V.
+leapfrog (kick–drift–kick, velocity Verlet):  V += dt/2 a;  X += dt V;  a = a(X, V);  V += dt/2 a.
+With the continuity form, ρ is integrated beside V (ρ += dt/2 dρ/dt at each kick).
+"""
+
+from .boundary import clamp_damp, wall_pressure, wrap_periodic
+from .emitters import emit
+from .eos import update_pressure
+from .forces import density_summation, fluid_forces
+from .jit import jit
+from .neighbours import build_grid
+from .params import BOUNDARIES, DENSITY_FORMS
+from .state import FLUID
+
+SUMMATION = DENSITY_FORMS["summation"]
+CONTINUITY = DENSITY_FORMS["continuity"]
+WALL_PARTICLES = BOUNDARIES["wall_particles"]
+CLAMP_DAMP = BOUNDARIES["clamp_damp"]
+
+
+@jit
+def evaluate(pa, g, cell_start, order, cell_of, prm, gx, gy):
+    """Rebuild the grid and compute ρ (summation form), p, wall states, a and dρ/dt; returns n_grid."""
+    n_grid = build_grid(pa.x, pa.active, g, cell_start, order, cell_of)
+    if prm.density_form == SUMMATION:
+        density_summation(pa, g, cell_start, order, cell_of, n_grid, prm)
+    update_pressure(pa.rho, pa.p, pa.kind, pa.active, prm)
+    if prm.boundary == WALL_PARTICLES:
+        wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm)
+    fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+    return n_grid
+
+
+@jit
+def kick(pa, dt, prm):
+    """V += dt a (and ρ += dt dρ/dt in the continuity form) for active fluid."""
+    v, a, rho, drho, kind, active = pa.v, pa.a, pa.rho, pa.drho, pa.kind, pa.active
+    cont = prm.density_form == CONTINUITY
+    # With p clamped at 0, density below ρ0 exerts no force and is never won back: fluid that thinned
+    # in a jet would carry a density deficit (−50 % seen in the dam's run-up) into the pool. Without
+    # tension a density below ρ0 only means a free surface, so it is floored at ρ0.
+    floor = prm.clamp_pressure
+    for i in range(v.shape[0]):
+        if active[i] and kind[i] == FLUID:
+            v[i, 0] += dt * a[i, 0]
+            v[i, 1] += dt * a[i, 1]
+            if cont:
+                r = rho[i] + dt * drho[i]
+                rho[i] = prm.rho0 if (floor and r < prm.rho0) else r
+
+
+@jit
+def drift(pa, dt, prm):
+    """X += dt V for active fluid, wrapped on periodic axes."""
+    x, v, kind, active = pa.x, pa.v, pa.kind, pa.active
+    for i in range(x.shape[0]):
+        if active[i] and kind[i] == FLUID:
+            x[i, 0] += dt * v[i, 0]
+            x[i, 1] += dt * v[i, 1]
+    if prm.periodic_x or prm.periodic_y:
+        wrap_periodic(x, kind, active, prm)
+
+
+@jit
+def leapfrog_step(pa, g, cs, order, cell_of, prm, table, t, dt):
+    """One kick–drift–kick step from t to t + dt; returns n_grid."""
+    kick(pa, 0.5 * dt, prm)
+    drift(pa, dt, prm)
+    if table.shape[0] > 0:
+        emit(pa, table, t + dt, prm)
+    n_grid = evaluate(pa, g, cs, order, cell_of, prm, prm.gx, prm.gy)
+    kick(pa, 0.5 * dt, prm)
+    if prm.boundary == CLAMP_DAMP:
+        clamp_damp(pa.x, pa.v, pa.kind, pa.active, prm)
+    return n_grid
+
+
+@jit
+def symplectic_euler_step(pa, g, cs, order, cell_of, prm, table, t, dt):
+    """One symplectic Euler step from t to t + dt; returns n_grid."""
+    kick(pa, dt, prm)
+    drift(pa, dt, prm)
+    if prm.boundary == CLAMP_DAMP:
+        clamp_damp(pa.x, pa.v, pa.kind, pa.active, prm)
+    if table.shape[0] > 0:
+        emit(pa, table, t + dt, prm)
+    return evaluate(pa, g, cs, order, cell_of, prm, prm.gx, prm.gy)
+
+
+@jit
+def paper_step(pa, g, cs, order, cell_of, prm, table, t, dt):
+    """One step of the report's Algorithm 1 from t to t + dt; returns n_grid.
+
+    The report accumulates forces but never says how they move particles; as in the Clavet-style
+    loop it follows, they act as a displacement dt² a at the predicted positions (the smallest
+    reading that makes the printed loop a consistent second-order update).
+    """
+    x, v, a, xp, kind, active = pa.x, pa.v, pa.a, pa.x_prev, pa.kind, pa.active
+    n = x.shape[0]
+    half_dt2 = 0.5 * dt * dt
+    for i in range(n):
+        if active[i] and kind[i] == FLUID:
+            xp[i, 0] = x[i, 0]
+            xp[i, 1] = x[i, 1]
+            x[i, 0] += dt * v[i, 0] + half_dt2 * prm.gx
+            x[i, 1] += dt * v[i, 1] + half_dt2 * prm.gy
+    if prm.periodic_x or prm.periodic_y:
+        wrap_periodic(x, kind, active, prm)
+    if prm.boundary == CLAMP_DAMP:
+        clamp_damp(x, v, kind, active, prm)
+    if table.shape[0] > 0:
+        emit(pa, table, t + dt, prm)
+    n_grid = evaluate(pa, g, cs, order, cell_of, prm, 0.0, 0.0)
+    dt2 = dt * dt
+    lx = prm.xmax - prm.xmin
+    ly = prm.ymax - prm.ymin
+    for i in range(n):
+        if active[i] and kind[i] == FLUID:
+            x[i, 0] += dt2 * a[i, 0]
+            x[i, 1] += dt2 * a[i, 1]
+            ddx = x[i, 0] - xp[i, 0]
+            ddy = x[i, 1] - xp[i, 1]
+            # A particle that wrapped across a periodic edge moved by the short way round.
+            if prm.periodic_x:
+                ddx -= lx * round(ddx / lx)
+            if prm.periodic_y:
+                ddy -= ly * round(ddy / ly)
+            v[i, 0] = ddx / dt
+            v[i, 1] = ddy / dt
+            a[i, 0] += prm.gx
+            a[i, 1] += prm.gy
+    if prm.periodic_x or prm.periodic_y:
+        wrap_periodic(x, kind, active, prm)
+    if prm.boundary == CLAMP_DAMP:
+        clamp_damp(x, v, kind, active, prm)
+    return n_grid

@@ -1,0 +1,177 @@
+"""Models: named presets of the core's parts (kernel, EOS, forms, integrator, walls, time step).
+
+`paper` is the report's Table 1 and Algorithm 1; `wcsph` is weakly compressible SPH in SI units, the
+model meant to match experiment. A model is a frozen `Model`; `params` turns it, with a scene's
+spacing, viscosity and domain, into the `Params` tuple the compiled loops take.
+
+Where the report contradicts itself, `paper` makes the smallest change that runs, and says so beside
+the field (REFERENCES.md §1 lists the defects):
+- h: the report's "kernel distance h = 20" next to a neighbour radius of 1.75 × spacing makes the
+  kernel flat over the neighbours (W(0.875)/W(0) ≈ 0.994); we take the support radius h to be that
+  neighbour radius, 1.75 × spacing.
+- mass: "1000 for all particles" with rest density 1 gives ρ ≈ 1000 ρ0 at rest; we take the mass
+  that gives ρ0 exactly on the initial lattice (kernels.lattice_mass; ≈ ρ0 · spacing²).
+- kernels: poly6 is printed as (h² − |r|)²; we use Müller's (h² − r²)³. The printed constants are
+  3D ones; `kernel: muller2d` (default) uses the 2D constants, `kernel: report3d` the printed ones.
+- pressure force: printed with "P_ix + P_jx" and an extra |r_ij|²; we use Müller's symmetric
+  −Σ m_j (p_i + p_j)/(2ρ_j) ∇W_spiky.
+- spacing: "width/10" would need a column 12.5 high in a tank 5 wide to hold 500 particles; the
+  spacing instead follows from the particle count and the scene's fluid area (scenes/).
+- time step: the report gives none; the adaptive CFL/viscous/force limits choose it.
+"""
+
+import math
+from dataclasses import dataclass, field, replace
+
+from .kernels import get_kernel
+from .params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, PRESSURE_FORMS, TIMESTEPS,
+                     VISCOSITY_FORMS, Params, code)
+from .state import Domain
+
+
+@dataclass(frozen=True)
+class Model:
+    """A named preset. Lengths in the model's unit (m for wcsph), times in s, densities kg/m³."""
+
+    name: str
+    kernel: str = "muller2d"
+    eos: str = "tait"
+    density: str = "continuity"
+    pressure: str = "momentum"
+    viscosity: str = "morris"
+    integrator: str = "leapfrog"
+    boundary: str = "wall_particles"
+    timestep: str = "adaptive"
+    h_over_dx: float = 2.5  # support radius / spacing: about 20 neighbours
+    length_scale: float = 1.0  # the scenes' reference length L (tank width), model units
+    rho0: float = 1000.0
+    gravity: float = 9.81
+    gas_k: float = 0.0  # ideal gas p = k (ρ − ρ0)
+    c0_factor: float = 10.0  # Tait c0 = c0_factor × the scene's largest expected speed
+    gamma: float = 7.0
+    clamp_pressure: bool = True  # against tensile clumping at fronts and free surfaces
+    av_alpha: float = 0.02  # Monaghan 1992 artificial viscosity, against impact splashes
+    delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
+    no_slip: bool = True
+    wall_damp: float = 0.0
+    floor_damp: float = 0.0
+    v_max: float = 0.0
+    velocity_damp: float = 1.0
+    dt: float = 0.0  # fixed step (s); with timestep=adaptive only the first guess
+    # PySPH's 0.25, 0.125, 0.25 are per smoothing length, which is half our support radius h.
+    cfl: float = 0.125
+    visc_number: float = 0.03125
+    force_number: float = 0.177
+    safety: float = 1.0
+    guard_speed_factor: float = 1.0  # guard speed = factor × c0 (Tait) or × v_max-or-c (ideal gas)
+    guard_density: float = 0.3
+    reorder_every: int = 20
+    notes: dict = field(default_factory=dict, compare=False, hash=False)
+
+    def with_(self, **changes) -> "Model":
+        """A copy with fields replaced; unknown names fail with the list of fields."""
+        unknown = set(changes) - set(self.__dataclass_fields__)
+        if unknown:
+            raise ValueError(f"model: unknown key(s) {sorted(unknown)}; allowed: "
+                             f"{sorted(f for f in self.__dataclass_fields__ if f != 'notes')}")
+        return replace(self, **changes)
+
+
+MODELS: dict[str, Model] = {
+    "paper": Model(
+        name="paper",
+        kernel="muller2d",
+        eos="ideal_gas",
+        density="summation",
+        pressure="muller",
+        viscosity="muller",
+        integrator="paper",
+        boundary="clamp_damp",
+        timestep="adaptive",
+        h_over_dx=1.75,  # Table 1: neighbour radius 1.75 × spacing, taken as the support radius
+        length_scale=5.0,  # Table 1: width 5
+        rho0=1.0,  # Table 1
+        gravity=9.81 / 1000.0,  # Table 1: −9.81/1000
+        gas_k=5.0 / 1000.0,  # Table 1: k = width/1000
+        clamp_pressure=False,
+        av_alpha=0.0,
+        delta=0.0,
+        wall_damp=0.09,  # Table 1
+        floor_damp=0.05,  # Table 1
+        v_max=2.0,  # Table 1
+        velocity_damp=0.5,  # Table 1
+        guard_speed_factor=10.0,  # 10 × V_max
+        guard_density=50.0,  # the ideal gas here compresses several-fold under its own weight
+        notes={
+            "h": "support radius = neighbour radius 1.75 × spacing (Table 1's h = 20 dropped)",
+            "mass": "lattice mass giving rho0 on the initial lattice (Table 1's 1000 dropped)",
+            "kernel": "Müller's poly6 (h²−r²)³ with 2D constants; report3d gives the printed 3D ones",
+            "pressure": "Müller's symmetric (p_i+p_j)/(2 rho_j) form",
+            "spacing": "from the particle count and the scene's fluid area, not width/10",
+            "dt": "adaptive CFL/viscous/force limits (the report gives no time step)",
+        },
+    ),
+    "wcsph": Model(name="wcsph"),
+}
+
+
+def get_model(name: str) -> Model:
+    """The model registered as `name`."""
+    try:
+        return MODELS[name]
+    except KeyError:
+        raise ValueError(f"model: unknown value {name!r}; allowed: {sorted(MODELS)}") from None
+
+
+def sound_speed_for(model: Model, expected_speed: float) -> float:
+    """c0 (m/s): Tait's from the expected speed; the ideal gas's √k."""
+    if model.eos == "tait":
+        return model.c0_factor * expected_speed
+    return math.sqrt(model.gas_k)
+
+
+def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed: float,
+           c0: float | None = None, gravity: tuple[float, float] | None = None,
+           dt: float | None = None) -> Params:
+    """The `Params` of `model` for spacing dx (m), dynamic viscosity mu (Pa·s) and a domain.
+
+    expected_speed (m/s) sets Tait's c0 (unless c0 is given) and the guards.
+    """
+    if not dx > 0:
+        raise ValueError(f"spacing: must be > 0, got {dx}")
+    if not mu >= 0:
+        raise ValueError(f"viscosity: must be ≥ 0, got {mu}")
+    kernel = get_kernel(model.kernel)
+    h = model.h_over_dx * dx
+    cw, cg, cl = kernel.coefficients(h)
+    c = c0 if c0 is not None else sound_speed_for(model, expected_speed)
+    gx, gy = gravity if gravity is not None else (0.0, -model.gravity)
+    if model.eos == "tait":
+        guard_speed = model.guard_speed_factor * c
+    else:
+        guard_speed = model.guard_speed_factor * max(model.v_max, c, expected_speed)
+    first_dt = dt if dt is not None else (model.dt if model.dt > 0 else 0.1 * h / (c + expected_speed))
+    return Params(
+        h=h, cw=cw, cg=cg, cl=cl, rho0=model.rho0, gx=gx, gy=gy,
+        eos=code(EOS, "eos", model.eos), k_gas=model.gas_k, c0=c, gamma=model.gamma,
+        clamp_pressure=model.clamp_pressure,
+        pressure_form=code(PRESSURE_FORMS, "pressure", model.pressure),
+        viscosity_form=code(VISCOSITY_FORMS, "viscosity_form", model.viscosity) if mu > 0 else 0,
+        mu=float(mu),
+        density_form=code(DENSITY_FORMS, "density", model.density),
+        av_alpha=model.av_alpha,
+        delta=model.delta,
+        integrator=code(INTEGRATORS, "integrator", model.integrator),
+        boundary=code(BOUNDARIES, "boundary", model.boundary),
+        no_slip=model.no_slip,
+        wall_damp=model.wall_damp, floor_damp=model.floor_damp, v_max=model.v_max,
+        velocity_damp=model.velocity_damp,
+        xmin=domain.xmin, xmax=domain.xmax, ymin=domain.ymin, ymax=domain.ymax,
+        periodic_x=domain.periodic_x, periodic_y=domain.periodic_y,
+        timestep=code(TIMESTEPS, "timestep", model.timestep),
+        dt=float(first_dt), cfl=model.cfl, visc_number=model.visc_number,
+        force_number=model.force_number, safety=model.safety,
+        dt_min=1e-9 * math.sqrt(h / max(abs(gy), abs(gx), 1e-30)) if (gx or gy) else 1e-12,
+        guard_speed=guard_speed, guard_density=model.guard_density,
+        guard_margin=0.5 * dx, reorder_every=model.reorder_every,
+    )

@@ -1,0 +1,254 @@
+"""Neighbour search: a uniform cell grid (cell ≥ h) built by counting sort, with a brute-force twin.
+
+Particles within h of particle i lie in its own cell or the 8 around it. Cells are numbered row by
+row (c = cy·ncx + cx), so in counting-sort order the three cells of one stencil row are one
+contiguous range, or two where a periodic axis wraps: `row_ranges` gives them, and every pair loop
+of the core walks the stencil through it (tests/unit/test_neighbours.py holds it to brute force).
+Inactive particles are left out of the grid, so they cost nothing in any pair loop.
+"""
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .jit import jit
+from .state import Domain
+
+
+class GridSpec(NamedTuple):
+    """Geometry of the cell grid (m); cells are at least h wide."""
+
+    x0: float
+    y0: float
+    cell_x: float
+    cell_y: float
+    ncx: int
+    ncy: int
+    periodic_x: bool
+    periodic_y: bool
+    lx: float  # period along x (m), when periodic
+    ly: float
+
+
+def make_grid(domain: Domain, h: float, margin: float) -> GridSpec:
+    """A grid over the domain, grown by `margin` (m) on non-periodic sides to hold wall particles.
+
+    Particles outside the grid are counted in its edge cells, so none is lost; they are slower to
+    search, and a fluid particle out there has left the domain anyway.
+    """
+    if not h > 0:
+        raise ValueError(f"h: must be > 0, got {h}")
+
+    def axis(lo, hi, periodic, name):
+        if periodic:
+            n = int(math.floor((hi - lo) / h))
+            if n < 3:
+                raise ValueError(
+                    f"domain.{name}: a periodic length of {hi - lo:g} holds {n} cells of h = {h:g};"
+                    " at least 3 are needed (length ≥ 3 h)"
+                )
+            return lo, (hi - lo) / n, n
+        lo, hi = lo - margin, hi + margin
+        n = max(1, int(math.floor((hi - lo) / h)))
+        return lo, (hi - lo) / n, n
+
+    x0, cx, ncx = axis(domain.xmin, domain.xmax, domain.periodic_x, "x")
+    y0, cy, ncy = axis(domain.ymin, domain.ymax, domain.periodic_y, "y")
+    return GridSpec(x0, y0, cx, cy, ncx, ncy, domain.periodic_x, domain.periodic_y,
+                    domain.lx, domain.ly)
+
+
+class Grid:
+    """The arrays of a built grid: cell_start (ncell + 1,), order (N,), cell_of (N,), n_grid."""
+
+    def __init__(self, spec: GridSpec, n: int):
+        self.spec = spec
+        self.cell_start = np.zeros(spec.ncx * spec.ncy + 1, dtype=np.int64)
+        self.order = np.zeros(n, dtype=np.int64)
+        self.cell_of = np.full(n, -1, dtype=np.int64)
+        self.n_grid = 0
+
+    def build(self, x: np.ndarray, active: np.ndarray) -> "Grid":
+        """Sort the active particles into cells (counting sort, O(N))."""
+        self.n_grid = build_grid(x, active, self.spec, self.cell_start, self.order, self.cell_of)
+        return self
+
+
+@jit
+def cell_index(px, py, g):
+    """(cx, cy) of a point, wrapped on periodic axes and clamped to the grid on the others."""
+    cx = int(math.floor((px - g.x0) / g.cell_x))
+    cy = int(math.floor((py - g.y0) / g.cell_y))
+    if g.periodic_x:
+        cx = cx % g.ncx
+    else:
+        cx = min(max(cx, 0), g.ncx - 1)
+    if g.periodic_y:
+        cy = cy % g.ncy
+    else:
+        cy = min(max(cy, 0), g.ncy - 1)
+    return cx, cy
+
+
+@jit
+def build_grid(x, active, g, cell_start, order, cell_of):
+    """Counting sort of active particles by cell; returns how many are in the grid.
+
+    cell_start (ncell + 1,) int64: particles of cell c are order[cell_start[c]:cell_start[c + 1]].
+    order (N,) int64: particle indices sorted by cell. cell_of (N,) int64: cell of each, −1 inactive.
+    """
+    n = x.shape[0]
+    ncell = g.ncx * g.ncy
+    cell_start[:] = 0
+    for i in range(n):
+        if not active[i]:
+            cell_of[i] = -1
+            continue
+        cx, cy = cell_index(x[i, 0], x[i, 1], g)
+        c = cy * g.ncx + cx
+        cell_of[i] = c
+        cell_start[c + 1] += 1
+    for c in range(ncell):
+        cell_start[c + 1] += cell_start[c]
+    cursor = cell_start[:-1].copy()
+    for i in range(n):
+        c = cell_of[i]
+        if c >= 0:
+            order[cursor[c]] = i
+            cursor[c] += 1
+    return cell_start[ncell]
+
+
+@jit
+def row_ranges(cell_start, g, ry, cx):
+    """The stencil row ry around column cx as two ranges (s0, e0, s1, e1) of positions in `order`.
+
+    Without wrap the three cells cx − 1 … cx + 1 (clamped to the grid) are one contiguous range; on a
+    periodic x axis at its ends they split in two.
+    """
+    base = ry * g.ncx
+    if not g.periodic_x:
+        lo = max(cx - 1, 0)
+        hi = min(cx + 1, g.ncx - 1)
+        return cell_start[base + lo], cell_start[base + hi + 1], 0, 0
+    if cx == 0:
+        return (cell_start[base], cell_start[base + 2],
+                cell_start[base + g.ncx - 1], cell_start[base + g.ncx])
+    if cx == g.ncx - 1:
+        return (cell_start[base + cx - 1], cell_start[base + g.ncx],
+                cell_start[base], cell_start[base + 1])
+    return cell_start[base + cx - 1], cell_start[base + cx + 2], 0, 0
+
+
+@jit
+def stencil_row(g, cy, dy):
+    """The row index cy + dy, wrapped if y is periodic; −1 if it falls off a closed grid."""
+    ry = cy + dy
+    if ry < 0 or ry >= g.ncy:
+        if not g.periodic_y:
+            return -1
+        ry = ry % g.ncy
+    return ry
+
+
+@jit
+def separation(xi, yi, xj, yj, g):
+    """x_i − x_j as (dx, dy), by minimum image on periodic axes (m)."""
+    dx = xi - xj
+    dy = yi - yj
+    if g.periodic_x:
+        if dx > 0.5 * g.lx:
+            dx -= g.lx
+        elif dx < -0.5 * g.lx:
+            dx += g.lx
+    if g.periodic_y:
+        if dy > 0.5 * g.ly:
+            dy -= g.ly
+        elif dy < -0.5 * g.ly:
+            dy += g.ly
+    return dx, dy
+
+
+@jit
+def count_pairs(x, g, cell_start, order, cell_of, n_grid, h):
+    """Number of ordered pairs (i, j ≠ i) within h, the first pass of `pairs_grid`."""
+    h2 = h * h
+    total = 0
+    for k in range(n_grid):
+        i = order[k]
+        c = cell_of[i]
+        cx = c % g.ncx
+        cy = c // g.ncx
+        for dyc in range(-1, 2):
+            ry = stencil_row(g, cy, dyc)
+            if ry < 0:
+                continue
+            s0, e0, s1, e1 = row_ranges(cell_start, g, ry, cx)
+            for part in range(2):
+                s = s0 if part == 0 else s1
+                e = e0 if part == 0 else e1
+                for kk in range(s, e):
+                    j = order[kk]
+                    if j == i:
+                        continue
+                    dx, dy = separation(x[i, 0], x[i, 1], x[j, 0], x[j, 1], g)
+                    if dx * dx + dy * dy < h2:
+                        total += 1
+    return total
+
+
+@jit
+def fill_pairs(x, g, cell_start, order, cell_of, n_grid, h, out):
+    """Write the ordered pairs (i, j) within h into out (M, 2), with the same stencil walk."""
+    h2 = h * h
+    m = 0
+    for k in range(n_grid):
+        i = order[k]
+        c = cell_of[i]
+        cx = c % g.ncx
+        cy = c // g.ncx
+        for dyc in range(-1, 2):
+            ry = stencil_row(g, cy, dyc)
+            if ry < 0:
+                continue
+            s0, e0, s1, e1 = row_ranges(cell_start, g, ry, cx)
+            for part in range(2):
+                s = s0 if part == 0 else s1
+                e = e0 if part == 0 else e1
+                for kk in range(s, e):
+                    j = order[kk]
+                    if j == i:
+                        continue
+                    dx, dy = separation(x[i, 0], x[i, 1], x[j, 0], x[j, 1], g)
+                    if dx * dx + dy * dy < h2:
+                        out[m, 0] = i
+                        out[m, 1] = j
+                        m += 1
+    return m
+
+
+def pairs_grid(x: np.ndarray, active: np.ndarray, domain: Domain, h: float, margin: float = 0.0):
+    """Ordered neighbour pairs (M, 2) within h found through the cell grid."""
+    x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1, 2)
+    active = np.ascontiguousarray(active, dtype=np.bool_)
+    grid = Grid(make_grid(domain, h, margin), x.shape[0]).build(x, active)
+    args = (x, grid.spec, grid.cell_start, grid.order, grid.cell_of, grid.n_grid, h)
+    out = np.empty((count_pairs(*args), 2), dtype=np.int64)
+    fill_pairs(*args, out)
+    return out
+
+
+def pairs_brute(x: np.ndarray, active: np.ndarray, domain: Domain, h: float):
+    """The slow, obvious twin of `pairs_grid`: all ordered pairs within h by O(N²) numpy."""
+    x = np.asarray(x, dtype=np.float64).reshape(-1, 2)
+    idx = np.flatnonzero(np.asarray(active, dtype=bool))
+    if idx.size == 0:
+        return np.empty((0, 2), dtype=np.int64)
+    d = x[idx, None, :] - x[None, idx, :]
+    for axis, periodic, length in ((0, domain.periodic_x, domain.lx), (1, domain.periodic_y, domain.ly)):
+        if periodic:
+            d[..., axis] -= length * np.round(d[..., axis] / length)
+    r2 = (d**2).sum(-1)
+    ii, jj = np.nonzero((r2 < h * h) & ~np.eye(idx.size, dtype=bool))
+    return np.stack([idx[ii], idx[jj]], axis=1)

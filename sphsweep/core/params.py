@@ -1,0 +1,80 @@
+"""The run's physical and numerical constants as one typed tuple of scalars, the form numba takes.
+
+Names become integer codes here and only here: `models.py` and the app pick variants by name from
+the registries (`EOS`, `PRESSURE_FORMS`, ...); the compiled loops see the codes.
+"""
+
+from typing import NamedTuple
+
+EOS = {"ideal_gas": 0, "tait": 1}
+PRESSURE_FORMS = {"muller": 0, "momentum": 1}
+VISCOSITY_FORMS = {"none": 0, "muller": 1, "morris": 2}
+DENSITY_FORMS = {"summation": 0, "continuity": 1}
+INTEGRATORS = {"paper": 0, "symplectic_euler": 1, "leapfrog": 2}
+BOUNDARIES = {"clamp_damp": 0, "wall_particles": 1}
+TIMESTEPS = {"fixed": 0, "adaptive": 1}
+
+# Why a run stopped early; 0 means it did not.
+STATUS_REASONS = {
+    0: "ok",
+    1: "non-finite position, velocity or density",
+    2: "runaway speed",
+    3: "compression (rho - rho0)/rho0 above the threshold",
+    4: "fluid particle left the domain",
+    5: "time step collapsed below dt_min",
+}
+
+
+def code(registry: dict, key: str, value: str) -> int:
+    """The integer code of `value` in `registry`, or a ValueError naming key, value and choices."""
+    try:
+        return registry[value]
+    except KeyError:
+        raise ValueError(f"{key}: unknown value {value!r}; allowed: {sorted(registry)}") from None
+
+
+class Params(NamedTuple):
+    """Every constant a step needs (SI units for `wcsph`; the report's units for `paper`)."""
+
+    h: float  # kernel support radius (m)
+    cw: float  # poly6 coefficient (see kernels.py)
+    cg: float  # spiky gradient coefficient
+    cl: float  # viscosity Laplacian coefficient
+    rho0: float  # rest density (kg/m³)
+    gx: float  # gravity (m/s²)
+    gy: float
+    eos: int  # EOS code
+    k_gas: float  # ideal-gas constant k in p = k(ρ − ρ0) (Pa·m³/kg)
+    c0: float  # Tait sound speed (m/s)
+    gamma: float  # Tait exponent
+    clamp_pressure: bool  # p ≥ 0
+    pressure_form: int
+    viscosity_form: int
+    mu: float  # dynamic viscosity (Pa·s); 0 skips the viscous term
+    density_form: int
+    av_alpha: float  # Monaghan artificial viscosity α (0 skips it)
+    delta: float  # δ-SPH density diffusion coefficient (continuity form only; 0 skips it)
+    integrator: int
+    boundary: int
+    no_slip: bool  # wall particles: ghost velocity mirrored (no-slip) or copied (free slip)
+    wall_damp: float  # clamp_damp: fraction of normal speed kept on a side wall
+    floor_damp: float  # clamp_damp: fraction of normal speed kept on the floor
+    v_max: float  # clamp_damp: speed cap (m/s); 0 disables it
+    velocity_damp: float  # clamp_damp: factor applied to a speed above v_max
+    xmin: float  # domain (m)
+    xmax: float
+    ymin: float
+    ymax: float
+    periodic_x: bool
+    periodic_y: bool
+    timestep: int
+    dt: float  # fixed step, or the first step of an adaptive run (s)
+    cfl: float  # dt_cfl = cfl · h / (c + v_max)
+    visc_number: float  # dt_visc = visc_number · h² / ν
+    force_number: float  # dt_force = force_number · sqrt(h / |a|_max)
+    safety: float  # adaptive dt = safety · min(limits)
+    dt_min: float  # an adaptive step below this is a divergence (s)
+    guard_speed: float  # a fluid speed above this is a divergence (m/s)
+    guard_density: float  # max (ρ − ρ0)/ρ0 above this is a divergence; ≤ 0 disables it
+    guard_margin: float  # how far outside the domain a fluid particle may be before it counts (m)
+    reorder_every: int  # steps between reorderings of the arrays by cell

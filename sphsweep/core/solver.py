@@ -1,0 +1,274 @@
+"""The solver: steps a `Particles` state in time, watches for divergence, calls observers; no I/O.
+
+`Solver.run(until, observers, every)` advances to `until` (s), stopping exactly on every output time
+k · every (so outputs lie on an exact grid) and calling each observer there with the solver. The
+stepping loop itself is compiled (`advance`): Python is entered only at output times.
+
+After every step a scan of the fluid checks the guards; the first that fires ends the run with a
+status and a reason instead of garbage (codes in params.STATUS_REASONS):
+non-finite values, a speed above guard_speed, a compression (ρ − ρ0)/ρ0 above guard_density (thin
+jets and spray legitimately lose density under the continuity form; runaway compression is the
+sign of a blow-up), a fluid particle
+outside the domain (by more than guard_margin), an adaptive step below dt_min.
+"""
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Callable, Iterable, Optional
+
+import numpy as np
+
+from .emitters import N_COLUMNS
+from .integrators import evaluate, leapfrog_step, paper_step, symplectic_euler_step
+from .jit import jit
+from .neighbours import Grid, make_grid
+from .params import INTEGRATORS, STATUS_REASONS, Params
+from .state import FLUID, Domain, Particles
+from .timestep import next_dt
+
+PAPER = INTEGRATORS["paper"]
+SYMPLECTIC_EULER = INTEGRATORS["symplectic_euler"]
+
+
+@jit
+def scan(pa, prm):
+    """(vmax, amax, density error max, status code, n active fluid) over the active fluid."""
+    x, v, a, rho, kind, active = pa.x, pa.v, pa.a, pa.rho, pa.kind, pa.active
+    v2 = 0.0
+    a2 = 0.0
+    derr = 0.0
+    comp = 0.0
+    bad = 0
+    out = 0
+    n_fluid = 0
+    lo_x = prm.xmin - prm.guard_margin
+    hi_x = prm.xmax + prm.guard_margin
+    lo_y = prm.ymin - prm.guard_margin
+    hi_y = prm.ymax + prm.guard_margin
+    for i in range(x.shape[0]):
+        if not active[i] or kind[i] != FLUID:
+            continue
+        n_fluid += 1
+        s = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1]
+        q = a[i, 0] * a[i, 0] + a[i, 1] * a[i, 1]
+        e = abs(rho[i] - prm.rho0) / prm.rho0
+        if not (np.isfinite(s) and np.isfinite(q) and np.isfinite(e)
+                and np.isfinite(x[i, 0]) and np.isfinite(x[i, 1])):
+            bad = 1
+            continue
+        v2 = max(v2, s)
+        a2 = max(a2, q)
+        derr = max(derr, e)
+        comp = max(comp, rho[i] / prm.rho0 - 1.0)
+        if ((not prm.periodic_x and (x[i, 0] < lo_x or x[i, 0] > hi_x))
+                or (not prm.periodic_y and (x[i, 1] < lo_y or x[i, 1] > hi_y))):
+            out = 1
+    vmax = math.sqrt(v2)
+    code = 0
+    if bad:
+        code = 1
+    elif vmax > prm.guard_speed:
+        code = 2
+    elif prm.guard_density > 0.0 and comp > prm.guard_density:
+        code = 3
+    elif out:
+        code = 4
+    return vmax, math.sqrt(a2), derr, code, n_fluid
+
+
+@jit
+def reorder(pa, order, n_grid):
+    """Permute every particle array into cell order (inactive particles last), for cache locality."""
+    n = pa.x.shape[0]
+    perm = np.empty(n, dtype=np.int64)
+    seen = np.zeros(n, dtype=np.bool_)
+    for k in range(n_grid):
+        perm[k] = order[k]
+        seen[order[k]] = True
+    m = n_grid
+    for i in range(n):
+        if not seen[i]:
+            perm[m] = i
+            m += 1
+    for arr in (pa.x, pa.v, pa.a, pa.x_prev):
+        tmp = arr.copy()
+        for k in range(n):
+            arr[k, 0] = tmp[perm[k], 0]
+            arr[k, 1] = tmp[perm[k], 1]
+    for arr in (pa.rho, pa.drho, pa.p, pa.mass):
+        tmp = arr.copy()
+        for k in range(n):
+            arr[k] = tmp[perm[k]]
+    tmp_kind = pa.kind.copy()
+    tmp_active = pa.active.copy()
+    tmp_pid = pa.pid.copy()
+    tmp_nnb = pa.nnb.copy()
+    for k in range(n):
+        pa.kind[k] = tmp_kind[perm[k]]
+        pa.active[k] = tmp_active[perm[k]]
+        pa.pid[k] = tmp_pid[perm[k]]
+        pa.nnb[k] = tmp_nnb[perm[k]]
+
+
+@jit
+def advance(pa, g, cs, order, cell_of, prm, table, t, t_end, dt, step, max_steps, n_grid):
+    """Step from t towards t_end (s), at most max_steps; returns (t, dt, step, status, work, n_grid, vmax, derr).
+
+    work counts fluid particle-steps. The last step is shortened to land on t_end exactly.
+    """
+    status = 0
+    work = 0
+    taken = 0
+    vmax = 0.0
+    derr = 0.0
+    while t < t_end and taken < max_steps:
+        if prm.reorder_every > 0 and step % prm.reorder_every == 0 and step > 0:
+            reorder(pa, order, n_grid)
+        h_step = dt
+        remaining = t_end - t
+        if h_step >= remaining:
+            h_step = remaining
+        elif h_step > 0.5 * remaining:
+            # Two equal steps rather than one full step and a sliver.
+            h_step = 0.5 * remaining
+        if prm.integrator == PAPER:
+            n_grid = paper_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
+        elif prm.integrator == SYMPLECTIC_EULER:
+            n_grid = symplectic_euler_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
+        else:
+            n_grid = leapfrog_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
+        t = t_end if h_step == remaining else t + h_step
+        step += 1
+        taken += 1
+        vmax, amax, derr, status, n_fluid = scan(pa, prm)
+        work += n_fluid
+        if status != 0:
+            break
+        dt = next_dt(vmax, amax, prm)
+        if dt < prm.dt_min:
+            status = 5
+            break
+    return t, dt, step, status, work, n_grid, vmax, derr
+
+
+@dataclass
+class RunResult:
+    """How a run ended: status is 'completed', 'diverged' or 'running' (stopped at max_steps)."""
+
+    status: str
+    reason: str
+    t: float
+    steps: int
+    wall_s: float
+    particle_steps: int
+
+
+class Solver:
+    """Advances one case. `state` is its `Particles` (arrays are reordered in place by cell)."""
+
+    def __init__(self, particles: Particles, domain: Domain, params: Params,
+                 emitters: Optional[np.ndarray] = None):
+        self.state = particles
+        self.domain = domain
+        self.prm = params
+        self.emitters = (np.zeros((0, N_COLUMNS)) if emitters is None
+                         else np.ascontiguousarray(emitters, dtype=np.float64))
+        margin = self._margin(particles, domain, params.h)
+        self.grid = Grid(make_grid(domain, params.h, margin), particles.n)
+        self.t = 0.0
+        self.step_count = 0
+        self.status = "running"
+        self.reason = ""
+        self.t_stop = math.nan
+        self.particle_steps = 0
+        self.wall_s = 0.0
+        self.vmax = 0.0
+        self.density_error = 0.0
+        self.dt = params.dt
+        self._prime()
+
+    @staticmethod
+    def _margin(particles: Particles, domain: Domain, h: float) -> float:
+        """How far the grid must reach beyond the domain to hold the wall particles (m)."""
+        if particles.n == 0:
+            return h
+        x = particles.x
+        over = max(domain.xmin - x[:, 0].min(), x[:, 0].max() - domain.xmax,
+                   domain.ymin - x[:, 1].min(), x[:, 1].max() - domain.ymax, 0.0)
+        return float(over) + h
+
+    def _prime(self) -> None:
+        """Evaluate forces at t = 0, so the first step and the first output see a consistent state."""
+        pa = self.state.arrays()
+        gx, gy = (self.prm.gx, self.prm.gy)
+        n_grid = evaluate(pa, self.grid.spec, self.grid.cell_start, self.grid.order,
+                          self.grid.cell_of, self.prm, gx, gy)
+        self.grid.n_grid = n_grid
+        vmax, amax, derr, code, _ = scan(pa, self.prm)
+        self.vmax, self.density_error = vmax, derr
+        if code != 0:
+            self._stop(code)
+        else:
+            self.dt = float(next_dt(vmax, amax, self.prm))
+
+    def _stop(self, code: int) -> None:
+        self.status = "diverged"
+        self.reason = STATUS_REASONS[int(code)]
+        self.t_stop = self.t
+
+    @property
+    def finished(self) -> bool:
+        """True once the run has diverged."""
+        return self.status == "diverged"
+
+    def advance_to(self, t_end: float, max_steps: int = 2**62) -> None:
+        """Step until t_end (s) or max_steps or divergence."""
+        if self.finished or self.t >= t_end:
+            return
+        start = time.perf_counter()
+        out = advance(self.state.arrays(), self.grid.spec, self.grid.cell_start, self.grid.order,
+                      self.grid.cell_of, self.prm, self.emitters, self.t, float(t_end), self.dt,
+                      self.step_count, int(max_steps), self.grid.n_grid)
+        self.wall_s += time.perf_counter() - start
+        t, dt, step, code, work, n_grid, vmax, derr = out
+        self.t, self.dt, self.step_count = float(t), float(dt), int(step)
+        self.particle_steps += int(work)
+        self.grid.n_grid = int(n_grid)
+        self.vmax, self.density_error = float(vmax), float(derr)
+        if code != 0:
+            self._stop(code)
+
+    def step(self) -> None:
+        """Take one step (of the current dt)."""
+        self.advance_to(math.inf, max_steps=1)
+
+    def run(self, until: float, observers: Iterable[Callable[["Solver"], None]] = (),
+            every: Optional[float] = None) -> RunResult:
+        """Run to `until` (s), calling each observer at t = 0 and every `every` seconds (and at a stop).
+
+        Output times are k · every exactly. A diverged run calls the observers once more with its
+        last state and returns status 'diverged' with the reason.
+        """
+        observers = list(observers)
+        every = until if not every else every
+        if not every > 0:
+            raise ValueError(f"every: must be > 0, got {every}")
+        k = int(round(self.t / every))
+        if self.step_count == 0:
+            for obs in observers:
+                obs(self)
+        n_out = int(math.floor(until / every + 1e-9))
+        targets = [j * every for j in range(k + 1, n_out + 1)]
+        if not targets or targets[-1] < until - 1e-12 * until:
+            targets.append(until)
+        for target in targets:
+            self.advance_to(target)
+            for obs in observers:
+                obs(self)
+            if self.finished:
+                break
+        if not self.finished:
+            self.status = "completed"
+        return RunResult(self.status, self.reason, self.t, self.step_count, self.wall_s,
+                         self.particle_steps)

@@ -1,0 +1,49 @@
+"""The time step: fixed, or adaptive from the sound-speed (CFL), viscous and force limits.
+
+    dt_cfl   = cfl · h / (c + |v|_max)            (Courant–Friedrichs–Lewy; Monaghan 1992)
+    dt_visc  = visc_number · h² / ν,  ν = μ / ρ0  (explicit diffusion limit; Morris et al. 1997)
+    dt_force = force_number · √(h / |a|_max)      (Monaghan 1989)
+    dt       = safety · min(dt_cfl, dt_visc, dt_force)
+
+with PySPH's numbers 0.25, 0.125, 0.25 (REFERENCES.md §4) restated for our h, the kernel's support
+radius, which is twice the smoothing length PySPH's numbers refer to: cfl = 0.125,
+visc_number = 0.03125, force_number = 0.177. At cfl = 0.25 (per support radius) the wcsph column at
+rest goes unstable within 100 steps; at 0.125 it stays at rest (tests/unit/test_solver.py).
+
+Notes: a fixed dt above these limits is the commonest way to blow a run up after a change of
+resolution or viscosity; the stability map (bench/) shows where the edge really is.
+"""
+
+import math
+
+from .eos import sound_speed
+from .jit import jit
+from .params import TIMESTEPS
+
+ADAPTIVE = TIMESTEPS["adaptive"]
+
+
+@jit
+def limits(vmax, amax, prm):
+    """(dt_cfl, dt_visc, dt_force) in s for the fastest speed vmax (m/s) and acceleration amax (m/s²)."""
+    h = prm.h
+    dt_cfl = prm.cfl * h / (sound_speed(prm) + vmax)
+    nu = prm.mu / prm.rho0
+    dt_visc = prm.visc_number * h * h / nu if (nu > 0.0 and prm.viscosity_form != 0) else math.inf
+    dt_force = prm.force_number * math.sqrt(h / amax) if amax > 0.0 else math.inf
+    return dt_cfl, dt_visc, dt_force
+
+
+@jit
+def next_dt(vmax, amax, prm):
+    """The step to take next (s)."""
+    if prm.timestep != ADAPTIVE:
+        return prm.dt
+    dt_cfl, dt_visc, dt_force = limits(vmax, amax, prm)
+    return prm.safety * min(dt_cfl, min(dt_visc, dt_force))
+
+
+def limits_py(vmax: float, amax: float, prm) -> dict:
+    """The three limits as a dict (s), for diagnostics and the stability map."""
+    c, v, f = limits(float(vmax), float(amax), prm)
+    return {"dt_cfl": c, "dt_visc": v, "dt_force": f}

@@ -1,0 +1,117 @@
+"""Whole runs: a column at rest stays at rest, dam breaks do not leak, mass is kept, guards fire."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sphsweep.core.models import get_model, params
+from sphsweep.core.solver import Solver
+from sphsweep.core.state import FLUID, Domain, Particles
+from sphsweep.scenes import get_scene
+
+
+def make(scene, model, mu=0.25, **kw):
+    case = get_scene(scene).build(get_model(model) if isinstance(model, str) else model, mu, **kw)
+    return case, Solver(case.particles, case.domain, case.params, case.emitters)
+
+
+def test_column_at_rest_stays_at_rest():
+    # A 16 × 31 column filling its tank: hydrostatic start, wcsph walls.
+    case, s = make("dam", "wcsph", n_particles=500, tank_width=0.25, duration=3.0)
+    H = case.info["column_height"]
+    m0 = case.particles.mass[case.particles.kind == FLUID].sum()
+    speeds = []
+    res = s.run(case.end_time, [lambda sv: speeds.append(np.hypot(*sv.state.v[sv.state.fluid].T).max())],
+                every=case.output_every)
+    st = s.state
+    fl = st.fluid
+    assert res.status == "completed"
+    # 3 % of the free-fall speed √(2gH) ≈ 3.1 m/s at every output: the settling noise of a weakly
+    # compressible column with c0 = 10 √(2gH) peaks at 2.1 % (measured, 500 particles, 1 s) as the
+    # start-up acoustic waves cross, then decays with no growth.
+    assert max(speeds) < 0.03 * math.sqrt(2 * 9.81 * H)
+    assert speeds[-1] < 0.01 * math.sqrt(2 * 9.81 * H)
+    assert np.all((st.x[fl, 0] > 0) & (st.x[fl, 0] < 0.25) & (st.x[fl, 1] > 0))
+    # Density within 1 % of ρ0 (the hydrostatic head gives 0.5 % at the bottom).
+    assert np.abs(st.rho[fl] / 1000.0 - 1).max() < 0.01
+    assert st.mass[st.kind == FLUID].sum() == m0
+
+
+@pytest.mark.parametrize("model", ["wcsph", "paper"])
+def test_dam_break_no_leak_and_mass_kept(model):
+    case, s = make("dam", model, n_particles=300, duration=2.0)
+    d = case.domain
+    m0 = case.particles.mass.sum()
+    inside = []
+
+    def watch(solver):
+        st = solver.state
+        fl = st.fluid
+        inside.append(bool(np.all((st.x[fl, 0] >= d.xmin) & (st.x[fl, 0] <= d.xmax)
+                                  & (st.x[fl, 1] >= d.ymin) & (st.x[fl, 1] <= d.ymax))))
+
+    res = s.run(case.end_time, [watch], every=case.output_every / 4)
+    assert res.status == "completed", res.reason
+    assert all(inside) and len(inside) > 100
+    assert s.state.mass.sum() == m0
+    # The fluid has moved: the front is past the column (paper's viscous gas spreads slowest).
+    fl = s.state.fluid
+    assert s.state.x[fl, 0].max() > 1.04 * case.info["column_width"]
+
+
+def test_emitted_mass_is_whole_particles():
+    case, s = make("single_stream", "wcsph", n_particles=200, duration=1.0)
+    m = case.info["mass"]
+    s.run(case.end_time, every=case.output_every)
+    n = int(s.state.fluid.sum())
+    assert 0 < n <= 200
+    assert s.state.mass[s.state.fluid].sum() == pytest.approx(n * m, rel=1e-15)
+
+
+def test_reordering_changes_no_result():
+    model = get_model("wcsph")
+    outs = []
+    for every in (0, 7):
+        case, s = make("dam", model.with_(reorder_every=every), n_particles=200, duration=0.3)
+        s.run(case.end_time, every=case.output_every)
+        outs.append(s.state.by_pid())
+    # Same sums in another order: agreement to round-off growth over ~1000 steps.
+    np.testing.assert_allclose(outs[0].x, outs[1].x, atol=1e-9)
+
+
+def test_guard_non_finite():
+    case, s = make("dam", "wcsph", n_particles=200, duration=1.0)
+    s.state.v[np.flatnonzero(s.state.fluid)[5], 0] = np.nan
+    res = s.run(case.end_time, every=case.output_every)
+    assert res.status == "diverged" and "non-finite" in res.reason
+    assert res.steps <= 2
+
+
+def test_guard_runaway_with_a_fixed_step_far_too_large():
+    model = get_model("wcsph").with_(timestep="fixed", dt=2e-3)
+    case, s = make("dam", model, n_particles=500, duration=2.0)
+    res = s.run(case.end_time, every=case.output_every)
+    assert res.status == "diverged"
+    assert res.steps < 200, res  # stopped within a few dozen steps of the blow-up, not at the end
+
+
+def test_guard_leak():
+    case, s = make("dam", "wcsph", n_particles=200, duration=1.0)
+    i = np.flatnonzero(s.state.fluid)[0]
+    s.state.x[i] = [-0.5, 0.1]
+    res = s.run(case.end_time, every=case.output_every)
+    assert res.status == "diverged" and "left the domain" in res.reason
+
+
+def test_stable_run_is_not_flagged():
+    case, s = make("dam", "wcsph", n_particles=200, duration=1.0)
+    assert s.run(case.end_time, every=case.output_every).status == "completed"
+
+
+def test_outputs_land_on_an_exact_grid():
+    case, s = make("dam", "wcsph", n_particles=200, duration=0.5, output_every=0.1)
+    times = []
+    s.run(case.end_time, [lambda sv: times.append(sv.t)], every=case.output_every)
+    k = np.arange(len(times))
+    np.testing.assert_array_equal(np.asarray(times), k * case.output_every)
