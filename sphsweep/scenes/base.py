@@ -139,7 +139,7 @@ def tank_case(scene: str, model: Model, mu: float, *, dx: float, width: float, w
         fl = particles.kind == FLUID
         particles.p[fl] = pressure_np(particles.rho[fl], prm)
     all_info = dict(L=model.length_scale, g=model.gravity, dx=dx, h=prm.h, c0=prm.c0,
-                    rho0=model.rho0, mu=mu, mass=m, tank_width=width, wall_height=wall_height,
+                    rho0=model.rho0, mu=mu, mass=m, expected_speed=expected_speed, tank_width=width, wall_height=wall_height,
                     time_scale=math.sqrt(model.length_scale / model.gravity),
                     n_fluid=int(fluid.shape[0]) + pool,
                     n_wall=int((particles.kind == WALL).sum()))

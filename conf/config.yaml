@@ -1,0 +1,29 @@
+# sphsweep: one case = one scenario × one model × one viscosity (× any key you sweep).
+# Pick a scenario with +scenario=dam|single_stream|multi_stream (it is not in the defaults list,
+# so `+scenario=...` works as written), or run a named sweep with +experiment=fig1.
+defaults:
+  - model: wcsph
+  - _self_
+
+viscosity: 0.25      # dynamic viscosity mu: Pa s for wcsph, the report's units for paper
+recording: true      # write particles.rrd (Rerun)
+record_every: 1      # log every k-th output frame to the recording
+snapshots: 4         # particle snapshots kept in diagnostics.nc, evenly over the run
+threads: 1           # numba threads per case (parallel sweeps: one per case is best)
+inject_fault: none   # testing only: none | raise | diverge
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: outputs/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${scenario.name}/${hydra:job.override_dirname}
+  job:
+    config:
+      override_dirname:
+        kv_sep: "="
+        item_sep: ","
+        exclude_keys: [scenario, experiment]
+  callbacks:
+    gather:
+      _target_: sphsweep.app.callbacks.GatherOnMultirunEnd

@@ -1,0 +1,1 @@
+"""The Hydra application: the only import of hydra and omegaconf."""

@@ -1,0 +1,287 @@
+"""Structured configs: the schemas of every key, with their ranges, checked before any compute.
+
+Hydra composes YAML from conf/; `validate` merges it onto these dataclasses (so a wrong type or an
+unknown key, also one added with `+`, is refused) and checks ranges. Each refusal is one line that
+names the key, the value and what is allowed.
+"""
+
+import math
+from dataclasses import asdict, dataclass, field, fields
+from typing import Any, Optional
+
+from omegaconf import MISSING, DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from ..core.models import MODELS
+from ..core.params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, PRESSURE_FORMS, TIMESTEPS,
+                           VISCOSITY_FORMS)
+from ..core.kernels import KERNELS
+from ..scenes import SCENES
+
+# A case may not need more than this much memory for its particle arrays (bytes per particle is
+# about 150; 2 GiB is ~10 million particles), so a typo'd n_particles fails at once.
+MAX_PARTICLES = 5_000_000
+
+
+class ConfigError(ValueError):
+    """A bad input: one line naming the key, the value and what is allowed."""
+
+    def __init__(self, key: str, value: Any, allowed: str):
+        self.key, self.value, self.allowed = key, value, allowed
+        super().__init__(f"{key}={value!r} is not allowed; allowed: {allowed}")
+
+
+def positive(key, value, allow_none=False):
+    if value is None and allow_none:
+        return
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ConfigError(key, value, "a finite number > 0")
+
+
+def at_least(key, value, lo, allow_none=False):
+    if value is None and allow_none:
+        return
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= lo):
+        raise ConfigError(key, value, f"a finite number >= {lo}")
+
+
+def one_of(key, value, choices, allow_none=True):
+    if value is None and allow_none:
+        return
+    if value not in choices:
+        raise ConfigError(key, value, f"one of {sorted(choices)}")
+
+
+@dataclass
+class ModelConfig:
+    """`model=paper|wcsph`, and any field of the preset overridden (None keeps the preset's)."""
+
+    name: str = "wcsph"
+    kernel: Optional[str] = None
+    eos: Optional[str] = None
+    density: Optional[str] = None
+    pressure: Optional[str] = None
+    viscosity_form: Optional[str] = None
+    integrator: Optional[str] = None
+    boundary: Optional[str] = None
+    timestep: Optional[str] = None
+    h_over_dx: Optional[float] = None
+    rho0: Optional[float] = None
+    gravity: Optional[float] = None
+    gas_k: Optional[float] = None
+    c0_factor: Optional[float] = None
+    gamma: Optional[float] = None
+    clamp_pressure: Optional[bool] = None
+    av_alpha: Optional[float] = None
+    delta: Optional[float] = None
+    no_slip: Optional[bool] = None
+    wall_damp: Optional[float] = None
+    floor_damp: Optional[float] = None
+    v_max: Optional[float] = None
+    velocity_damp: Optional[float] = None
+    dt: Optional[float] = None
+    cfl: Optional[float] = None
+    visc_number: Optional[float] = None
+    force_number: Optional[float] = None
+    safety: Optional[float] = None
+    guard_density: Optional[float] = None
+    reorder_every: Optional[int] = None
+
+    def check(self):
+        one_of("model.name", self.name, MODELS, allow_none=False)
+        one_of("model.kernel", self.kernel, KERNELS)
+        one_of("model.eos", self.eos, EOS)
+        one_of("model.density", self.density, DENSITY_FORMS)
+        one_of("model.pressure", self.pressure, PRESSURE_FORMS)
+        one_of("model.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
+        one_of("model.integrator", self.integrator, INTEGRATORS)
+        one_of("model.boundary", self.boundary, BOUNDARIES)
+        one_of("model.timestep", self.timestep, TIMESTEPS)
+        for k in ("h_over_dx", "rho0", "gravity", "gas_k", "c0_factor", "gamma", "dt", "cfl",
+                  "visc_number", "force_number", "safety"):
+            positive(f"model.{k}", getattr(self, k), allow_none=True)
+        if self.h_over_dx is not None and not 1.0 <= self.h_over_dx <= 5.0:
+            raise ConfigError("model.h_over_dx", self.h_over_dx, "1 to 5 spacings")
+        for k in ("av_alpha", "delta", "wall_damp", "floor_damp", "v_max", "velocity_damp",
+                  "guard_density"):
+            at_least(f"model.{k}", getattr(self, k), 0.0, allow_none=True)
+        at_least("model.reorder_every", self.reorder_every, 0, allow_none=True)
+        if self.timestep == "fixed" and self.dt is None:
+            raise ConfigError("model.dt", None, "a step > 0 (s) when model.timestep=fixed")
+
+    def build(self):
+        """The core `Model` with the overrides applied."""
+        model = MODELS[self.name]
+        changes = {("viscosity" if k == "viscosity_form" else k): v
+                   for k, v in asdict(self).items() if k != "name" and v is not None}
+        return model.with_(**changes)
+
+
+@dataclass
+class DamConfig:
+    name: str = "dam"
+    n_particles: int = 500
+    spacing: Optional[float] = None
+    column_width: float = 0.25
+    column_height: float = 0.5
+    tank_width: float = 1.0
+    duration: float = 6.0
+    output_every: float = 0.05
+
+    def check(self):
+        positive("scenario.column_width", self.column_width)
+        positive("scenario.column_height", self.column_height)
+        if not self.column_width <= self.tank_width:
+            raise ConfigError("scenario.column_width", self.column_width,
+                              f"at most scenario.tank_width={self.tank_width}")
+        if not self.column_height < 3.0:
+            raise ConfigError("scenario.column_height", self.column_height,
+                              "below the tank's walls (3, in units of L)")
+
+
+@dataclass
+class SingleStreamConfig:
+    name: str = "single_stream"
+    n_particles: int = 500
+    spacing: Optional[float] = None
+    nozzle_x: float = 0.3
+    nozzle_y: float = 0.6
+    nozzle_width: float = 0.1
+    speed: float = 0.3
+    duration: float = 8.0
+    output_every: float = 0.05
+
+    def check(self):
+        check_nozzles([self.nozzle_x], [self.nozzle_y], self.nozzle_width)
+        positive("scenario.speed", self.speed)
+
+
+@dataclass
+class MultiStreamConfig:
+    name: str = "multi_stream"
+    n_particles: int = 500
+    spacing: Optional[float] = None
+    nozzle_x: list = field(default_factory=lambda: [0.2, 0.5, 0.8])
+    nozzle_y: list = field(default_factory=lambda: [0.6, 0.5, 0.7])
+    nozzle_width: float = 0.1
+    speed: float = 0.3
+    start: list = field(default_factory=lambda: [0.0, 1.5, 3.0])
+    duration: float = 7.0
+    output_every: float = 0.05
+
+    def check(self):
+        if not len(self.nozzle_x) == len(self.nozzle_y) == len(self.start) >= 1:
+            raise ConfigError("scenario.nozzle_x", list(self.nozzle_x),
+                              "as many entries as scenario.nozzle_y and scenario.start (≥ 1)")
+        check_nozzles(self.nozzle_x, self.nozzle_y, self.nozzle_width)
+        positive("scenario.speed", self.speed)
+        for s in self.start:
+            at_least("scenario.start", s, 0.0)
+
+
+def check_nozzles(xs, ys, width):
+    positive("scenario.nozzle_width", width)
+    for x in xs:
+        if not (isinstance(x, (int, float)) and width / 2 <= x <= 1.0 - width / 2):
+            raise ConfigError("scenario.nozzle_x", x,
+                              f"inside the tank: {width / 2:g} to {1 - width / 2:g} (units of L)")
+    for y in ys:
+        if not (isinstance(y, (int, float)) and 0.05 <= y <= 2.9):
+            raise ConfigError("scenario.nozzle_y", y, "inside the tank: 0.05 to 2.9 (units of L)")
+
+
+SCENE_SCHEMAS = {"dam": DamConfig, "single_stream": SingleStreamConfig,
+                 "multi_stream": MultiStreamConfig}
+assert set(SCENE_SCHEMAS) == set(SCENES)
+
+
+def check_common(sc):
+    if not (isinstance(sc.n_particles, int) and 1 <= sc.n_particles <= MAX_PARTICLES):
+        raise ConfigError("scenario.n_particles", sc.n_particles,
+                          f"an integer from 1 to {MAX_PARTICLES:,} (memory)")
+    positive("scenario.spacing", sc.spacing, allow_none=True)
+    positive("scenario.duration", sc.duration)
+    positive("scenario.output_every", sc.output_every)
+    if sc.output_every > sc.duration:
+        raise ConfigError("scenario.output_every", sc.output_every,
+                          f"at most scenario.duration={sc.duration}")
+
+
+@dataclass
+class AppConfig:
+    """The whole of one case. Times in scenario.* are in units of √(L/g), lengths of L."""
+
+    scenario: Any = MISSING
+    model: ModelConfig = field(default_factory=ModelConfig)
+    viscosity: float = 0.25  # dynamic viscosity μ (Pa·s for wcsph; the report's units for paper)
+    recording: bool = True  # write particles.rrd
+    record_every: int = 1  # log every k-th output to the recording
+    snapshots: int = 4  # particle snapshots kept in diagnostics.nc (evenly over the run)
+    threads: int = 1  # numba threads per case
+    inject_fault: str = "none"  # for testing failure isolation: none | raise | diverge
+
+
+FAULTS = ("none", "raise", "diverge")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """A validated case: the core model, the scene name and parameters, the app's switches."""
+
+    scene: str
+    scene_params: dict
+    model: Any
+    model_config: dict
+    viscosity: float
+    recording: bool
+    record_every: int
+    snapshots: int
+    threads: int
+    inject_fault: str
+
+
+def _format(e: OmegaConfBaseException, prefix: str = "") -> str:
+    key = getattr(e, "full_key", None) or ""
+    msg = str(e).splitlines()[0] if str(e) else type(e).__name__
+    return f"{prefix}{key}: {msg}" if key else f"{prefix}{msg}"
+
+
+def validate(cfg: DictConfig) -> RunConfig:
+    """Check a composed config and turn it into a `RunConfig`, or raise ConfigError / ValueError."""
+    if "scenario" not in cfg or OmegaConf.is_missing(cfg, "scenario") or cfg.scenario is None:
+        raise ConfigError("scenario", None, "+scenario=" + "|".join(sorted(SCENES))
+                          + " (or +experiment=fig1)")
+    raw = OmegaConf.to_container(cfg, resolve=True)
+    scen = raw.pop("scenario")
+    name = scen.get("name") if isinstance(scen, dict) else scen
+    if name not in SCENE_SCHEMAS:
+        raise ConfigError("scenario", name, "one of " + str(sorted(SCENES)))
+    try:
+        app = OmegaConf.merge(OmegaConf.structured(AppConfig), raw)
+    except OmegaConfBaseException as e:
+        raise ValueError(_format(e)) from None
+    try:
+        sc = OmegaConf.merge(OmegaConf.structured(SCENE_SCHEMAS[name]), scen)
+    except OmegaConfBaseException as e:
+        raise ValueError(_format(e, "scenario.")) from None
+    sc = OmegaConf.to_object(sc)
+    mc = OmegaConf.to_object(app.model)
+    check_common(sc)
+    sc.check()
+    mc.check()
+    v = app.viscosity
+    if not (math.isfinite(v) and 0.0 <= v <= 1e4):
+        raise ConfigError("viscosity", v, "a dynamic viscosity from 0 to 1e4 (Pa·s)")
+    at_least("record_every", app.record_every, 1)
+    at_least("snapshots", app.snapshots, 1)
+    if not 1 <= app.threads <= 256:
+        raise ConfigError("threads", app.threads, "1 to 256")
+    one_of("inject_fault", app.inject_fault, FAULTS, allow_none=False)
+    params = {f.name: getattr(sc, f.name) for f in fields(sc) if f.name != "name"}
+    for k in ("nozzle_x", "nozzle_y", "start"):
+        if k in params:
+            params[k] = tuple(params[k])
+    return RunConfig(scene=name, scene_params=params, model=mc.build(), model_config=asdict(mc),
+                     viscosity=float(v), recording=bool(app.recording),
+                     record_every=int(app.record_every), snapshots=int(app.snapshots),
+                     threads=int(app.threads), inject_fault=app.inject_fault)

@@ -1,0 +1,56 @@
+"""`python -m sphsweep`: Hydra composes conf/ into cases; each runs through `run.run_case`.
+
+    python -m sphsweep +scenario=dam viscosity=0.25,2.5 -m
+    python -m sphsweep +experiment=fig1
+"""
+
+import logging
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from .config import ConfigError, validate
+from .run import run_case
+
+log = logging.getLogger("sphsweep")
+
+CONF = str(Path(__file__).resolve().parents[2] / "conf")
+EXCLUDED = {"scenario", "experiment"}
+
+
+def sweep_coords(cfg: DictConfig, run, overrides: list[str]) -> dict:
+    """The case's coordinates: scenario, viscosity, model, and every other key set on the command line."""
+    coords = {"scenario": run.scene, "viscosity": run.viscosity, "model": run.model.name}
+    for o in overrides:
+        key = o.split("=", 1)[0].lstrip("+~")
+        if key in EXCLUDED or key in coords or key.startswith("hydra"):
+            continue
+        if key == "model.name":
+            continue
+        value = OmegaConf.select(cfg, key)
+        if isinstance(value, (int, float, str, bool)):
+            coords[key.replace(".", "_")] = value if not isinstance(value, bool) else int(value)
+    return coords
+
+
+@hydra.main(version_base="1.3", config_path=CONF, config_name="config")
+def main(cfg: DictConfig):
+    try:
+        run = validate(cfg)
+    except (ConfigError, ValueError) as e:
+        print(f"sphsweep: error: {e}", file=sys.stderr)
+        sys.exit(2)
+    hc = HydraConfig.get()
+    out = Path(hc.runtime.output_dir)
+    overrides = list(hc.overrides.task)
+    coords = sweep_coords(cfg, run, overrides)
+    name = "/".join([run.scene] + [o.lstrip("+") for o in overrides
+                                   if o.split("=", 1)[0].lstrip("+~") not in EXCLUDED]) or run.scene
+    log.info("case %s -> %s", name, out)
+    res = run_case(run, out, name, coords, OmegaConf.to_yaml(cfg, resolve=True))
+    log.info("case %s: %s %s (t=%.4g, %d steps, %.1f s)", name, res.status, res.reason, res.t_end,
+             res.steps, res.wall_s)
+    return res.status

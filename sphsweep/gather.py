@@ -1,0 +1,72 @@
+"""`python -m sphsweep.gather DIR`: gather a sweep folder into DIR/sweep.nc, draw its figures, and
+print the per-case summary. Exits 1 when any case failed or diverged."""
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+
+def summary_table(sweep) -> tuple[str, list[str]]:
+    dims = list(sweep["status"].dims)
+    st = sweep["status"].stack(case=dims)
+    rows, bad = [], []
+    header = f"{'case':48s} {'status':10s} {'sim time (s)':>12s} {'steps':>8s} {'wall (s)':>9s} {'final KE (J/m)':>15s}"
+    for i in range(st.sizes["case"]):
+        sel = {d: st["case"].values[i][j] for j, d in enumerate(dims)}
+        status = str(sweep["status"].sel(sel).values)
+        if not status:
+            continue
+        case = sweep.sel(sel)
+        ke = case["kinetic_energy"].dropna("time")
+        name = str(case["case_dir"].values) or "/".join(f"{k}={v}" for k, v in sel.items())
+        label = "/".join(f"{v}" if k == "scenario" else f"{k}={v}" for k, v in sel.items())
+        ke_last = float(ke.values[-1]) if ke.size else math.nan
+        rows.append(f"{label[:48]:48s} {status:10s} {float(case['end_time_reached']):12.4g} "
+                    f"{int(case['total_steps']):8d} {float(case['total_wall_time']):9.2f} {ke_last:15.4g}")
+        if status != "completed":
+            bad.append(f"{label}: {status} ({case['reason'].values})")
+    return "\n".join([header] + rows), bad
+
+
+def gather_and_report(sweep_dir: Path) -> int:
+    from .app import plots
+    from .io.dataset import gather
+
+    sweep_dir = Path(sweep_dir)
+    if sweep_dir.exists() and not sweep_dir.is_dir():
+        print(f"sphsweep.gather: error: sweep_dir={str(sweep_dir)!r} is a file; allowed: a folder "
+              "holding case folders with diagnostics.nc", file=sys.stderr)
+        return 2
+    try:
+        sweep = gather(sweep_dir, sweep_dir / "sweep.nc")
+    except FileNotFoundError as e:
+        print(f"sphsweep.gather: error: {e}", file=sys.stderr)
+        return 2
+    figures = [plots.snapshots_grid(sweep, sweep_dir / "fig1_snapshots.png"),
+               plots.kinetic_energy(sweep, sweep_dir / "kinetic_energy.png"),
+               plots.dam_front(sweep, sweep_dir / "dam_front.png")]
+    table, bad = summary_table(sweep)
+    print(table)
+    print(f"\nsweep: {sweep_dir / 'sweep.nc'}")
+    for f in figures:
+        if f is not None:
+            print(f"figure: {f}")
+    print(f"recordings: {sweep_dir}/**/particles.rrd  (open one with: rerun <file>)")
+    if bad:
+        print(f"\n{len(bad)} case(s) did not complete:", file=sys.stderr)
+        for b in bad:
+            print("  " + b, file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("sweep_dir", type=Path)
+    args = ap.parse_args(argv)
+    sys.exit(gather_and_report(args.sweep_dir))
+
+
+if __name__ == "__main__":
+    main()

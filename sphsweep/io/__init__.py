@@ -1,0 +1,1 @@
+"""Input and output: Rerun recordings (recording.py) and netCDF datasets (dataset.py)."""

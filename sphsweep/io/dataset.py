@@ -1,0 +1,129 @@
+"""Per-case diagnostics datasets and the gathered sweep: the only import of xarray and netCDF4.
+
+A case's `diagnostics.nc` holds its diagnostics on `time` (an exact grid k · every), snapshots of
+particle positions and speeds on (snapshot, particle), and global attributes: the resolved config
+(YAML), versions, the case's coordinates in the sweep, and its status. Files are written to a
+temporary name and renamed, so a killed case never leaves a file that looks complete.
+"""
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..diagnostics import VARIABLES
+
+STATUSES = ("completed", "diverged", "failed")
+
+
+def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], attrs: dict) -> xr.Dataset:
+    """A case's dataset from its output records (one dict of diagnostics per time)."""
+    data = {}
+    names = [k for k in VARIABLES if records and k in records[0]]
+    for k in names:
+        long_name, units = VARIABLES[k]
+        data[k] = xr.Variable("time", np.array([r.get(k, np.nan) for r in records], dtype=float),
+                              {"long_name": long_name, "units": units})
+    coords = {"time": xr.Variable("time", np.asarray(times, dtype=float),
+                                  {"long_name": "simulated time", "units": "s"})}
+    if snapshots:
+        n = max(s["x"].shape[0] for s in snapshots)
+
+        def pad(key):
+            out = np.full((len(snapshots), n), np.nan)
+            for i, s in enumerate(snapshots):
+                out[i, : s[key].shape[0]] = s[key]
+            return out
+
+        data["particle_x"] = xr.Variable(("snapshot", "particle"), pad("x"),
+                                         {"long_name": "fluid particle x position", "units": "m"})
+        data["particle_y"] = xr.Variable(("snapshot", "particle"), pad("y"),
+                                         {"long_name": "fluid particle y position", "units": "m"})
+        data["particle_speed"] = xr.Variable(("snapshot", "particle"), pad("speed"),
+                                             {"long_name": "fluid particle speed", "units": "m s-1"})
+        coords["snapshot_time"] = xr.Variable("snapshot", np.array([s["t"] for s in snapshots]),
+                                              {"long_name": "time of the snapshot", "units": "s"})
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update({k: _attr(v) for k, v in attrs.items()})
+    return ds
+
+
+def _attr(v):
+    """netCDF attributes take numbers and strings only (no bool, None or dict)."""
+    if isinstance(v, bool):
+        return int(v)
+    if v is None:
+        return ""
+    if isinstance(v, (dict, list, tuple)):
+        return json.dumps(v)
+    return v
+
+
+def write_atomic(ds: xr.Dataset, path: Path) -> None:
+    """Write ds to path through a temporary file in the same folder and a rename."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def find_cases(sweep_dir: Path) -> list[Path]:
+    """Every case's diagnostics.nc under a sweep folder (the gathered sweep.nc excluded)."""
+    return sorted(p for p in Path(sweep_dir).rglob("diagnostics.nc"))
+
+
+def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
+    """Gather every case of a sweep into one dataset over (scenario, viscosity, …, time).
+
+    The dimensions are the keys in each case's `sweep_coords` attribute (scenario, viscosity, model
+    and whatever else was swept); per-case status, reason and run totals become variables over
+    them. Without dask: each file is loaded, given its coordinates and combined with an outer join.
+    """
+    paths = find_cases(sweep_dir)
+    if not paths:
+        raise FileNotFoundError(f"sweep_dir: no diagnostics.nc under {sweep_dir}")
+    parts, keys = [], []
+    for p in paths:
+        with xr.open_dataset(p, engine="netcdf4") as f:
+            ds = f.load()
+        coords = json.loads(ds.attrs["sweep_coords"])
+        for k in coords:
+            if k not in keys:
+                keys.append(k)
+        parts.append((ds, coords))
+    combined = []
+    for ds, coords in parts:
+        ds = ds.drop_encoding()
+        info = {
+            "status": ds.attrs.get("status", "failed"),
+            "reason": ds.attrs.get("reason", ""),
+            "case_dir": str(Path(ds.attrs.get("case_dir", "")).name),
+        }
+        ds = ds.assign({k: xr.Variable((), v) for k, v in info.items()})
+        ds = ds.assign(total_steps=xr.Variable((), float(ds.attrs.get("steps", np.nan))),
+                       total_wall_time=xr.Variable((), float(ds.attrs.get("wall_s", np.nan)),
+                                                   {"units": "s"}),
+                       end_time_reached=xr.Variable((), float(ds.attrs.get("t_end_reached", np.nan)),
+                                                    {"units": "s"}))
+        ds.attrs = {}
+        ds = ds.expand_dims({k: [coords.get(k, "")] for k in keys})
+        combined.append(ds)
+    sweep = xr.combine_by_coords(combined, join="outer", combine_attrs="drop",
+                                 data_vars="all", coords="different", compat="no_conflicts")
+    for k in ("status", "reason", "case_dir"):
+        sweep[k] = sweep[k].fillna("").astype(str)
+    sweep.attrs = {"title": "sphsweep gathered sweep", "sweep_dir": str(sweep_dir),
+                   "n_cases": len(paths), "dimensions": json.dumps(keys)}
+    if out is not None:
+        for name in sweep.variables:
+            if sweep[name].dtype.kind in "OU":
+                sweep[name] = sweep[name].astype(str)
+                sweep[name].encoding = {"dtype": str}
+        write_atomic(sweep, out)
+    return sweep
