@@ -278,9 +278,9 @@ def validate(cfg: DictConfig) -> RunConfig:
         raise ConfigError("threads", app.threads, "1 to 256")
     one_of("inject_fault", app.inject_fault, FAULTS, allow_none=False)
     params = {f.name: getattr(sc, f.name) for f in fields(sc) if f.name != "name"}
-    for k in ("nozzle_x", "nozzle_y", "start"):
-        if k in params:
-            params[k] = tuple(params[k])
+    for k, val in params.items():
+        if isinstance(val, list):
+            params[k] = tuple(val)
     return RunConfig(scene=name, scene_params=params, model=mc.build(), model_config=asdict(mc),
                      viscosity=float(v), recording=bool(app.recording),
                      record_every=int(app.record_every), snapshots=int(app.snapshots),

@@ -29,14 +29,20 @@ def _cases(sweep, keep=("scenario", "viscosity")):
         yield sel, sweep.sel(sel)
 
 
-def snapshots_grid(sweep, path: Path, snapshot: int = -1) -> Path:
-    """Scenario rows × viscosity columns of particle snapshots coloured by speed (one per model)."""
+def snapshots_grid(sweep, path: Path, snapshot: int = 1) -> Path:
+    """Scenario rows × viscosity columns of particle snapshots coloured by speed (one per model).
+
+    snapshot picks which of each case's snapshots (evenly spaced over its run) is drawn; the
+    default, the second of four, is half-way through, while the flow is still moving.
+    """
     scen = list(sweep["scenario"].values)
     visc = list(sweep["viscosity"].values)
     models = list(sweep["model"].values) if "model" in sweep.dims else [None]
     fig, axes = plt.subplots(len(scen), len(visc) * len(models), squeeze=False,
-                             figsize=(3.2 * len(visc) * len(models), 2.9 * len(scen)))
-    vmax = float(np.nanmax(sweep["particle_speed"].values)) if "particle_speed" in sweep else 1.0
+                             figsize=(3.4 * len(visc) * len(models) + 1, 2.2 * len(scen) + 0.6),
+                             layout="constrained")
+    # The 99th percentile: a few splash particles would otherwise wash the colours out.
+    vmax = float(np.nanpercentile(sweep["particle_speed"].values, 99)) if "particle_speed" in sweep else 1.0
     sc = None
     for i, s in enumerate(scen):
         for m_i, m in enumerate(models):
@@ -56,7 +62,8 @@ def snapshots_grid(sweep, path: Path, snapshot: int = -1) -> Path:
                     ax.text(0.5, 0.5, status or "no data", ha="center", transform=ax.transAxes)
                     continue
                 snaps = case["particle_x"].dropna("snapshot", how="all")
-                k = snaps["snapshot"].values[snapshot]
+                avail = snaps["snapshot"].values
+                k = avail[min(snapshot, len(avail) - 1)] if snapshot >= 0 else avail[snapshot]
                 x = case["particle_x"].sel(snapshot=k).values
                 y = case["particle_y"].sel(snapshot=k).values
                 sp = case["particle_speed"].sel(snapshot=k).values
@@ -66,10 +73,10 @@ def snapshots_grid(sweep, path: Path, snapshot: int = -1) -> Path:
                 ax.text(0.02, 0.95, f"t = {t:.3g} s", transform=ax.transAxes, fontsize=8, va="top")
                 xmax = float(np.nanmax(sweep["particle_x"].values))
                 ax.set_xlim(0, max(xmax, 1e-9) * 1.02)
-                ax.set_ylim(0, max(float(np.nanmax(y[ok])) * 1.1, 0.5 * xmax))
+                ax.set_ylim(0, 0.6 * max(xmax, 1e-9))
     if sc is not None:
         fig.colorbar(sc, ax=axes, shrink=0.6, label="speed")
-    fig.suptitle("Fig. 1: scenes × viscosities, particles coloured by speed (last snapshot)")
+    fig.suptitle("Fig. 1: scenes × viscosities, particles coloured by speed")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -89,7 +96,7 @@ def kinetic_energy(sweep, path: Path) -> Path:
     ax.set_ylabel("kinetic energy (J/m)")
     ax.set_yscale("symlog", linthresh=1e-6)
     ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.set_layout_engine("constrained")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -114,7 +121,7 @@ def dam_front(sweep, path: Path) -> Path | None:
     ax.set_xlabel("T = t √(2g/a)")
     ax.set_ylabel("Z / a")
     ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.set_layout_engine("constrained")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

@@ -13,6 +13,12 @@ continuity:            dρ_i/dt = ρ_i Σ_j (m_j/ρ_j) v_ij·∇W_ij
 artificial viscosity:  a_i += −Σ_j m_j Π_ij ∇W_ij for approaching pairs (v_ij·x_ij < 0),
                        Π_ij = −α c0 μ_ij / ρ̄_ij,  μ_ij = ĥ v_ij·x_ij / (r² + 0.01 ĥ²),  ĥ = h/2
                        (Monaghan 1992; α ≈ 0.01–0.1 damps impacts and splashes, 0 skips it)
+wall contact:          a_i += K (1 − r/dx)² x̂_iw / dx for a wall particle w closer than dx,
+                       K = wall_repulsion · c0² (a short-range repulsive wall force in the manner
+                       of Monaghan & Kajtar 2009; 0 skips it). At rest the first fluid row is dx
+                       from the first wall row, where it vanishes; it only stops fluid that has
+                       thinned below ρ0 (spray under the pressure clamp feels no pressure) from
+                       sliding into a wall.
 gravity:               a_i += g
 
 Both pressure forms are antisymmetric in i, j, so they conserve momentum to round-off
@@ -91,6 +97,9 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
     diffusion = continuity and prm.delta > 0.0
     delta_coef = prm.delta * h * prm.c0
     av = prm.av_alpha > 0.0
+    rep = prm.wall_repulsion > 0.0
+    rep_k = prm.wall_repulsion * prm.c0 * prm.c0 / prm.dx
+    rep_r2 = prm.dx * prm.dx
     # α is quoted in the literature for the smoothing length, half our support radius.
     hs = 0.5 * h
     av_coef = prm.av_alpha * prm.c0 * hs
@@ -144,6 +153,11 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
                         fp = -mj * (pi_ + p[j]) / (2.0 * rhoi * rhoj)
                     ax += fp * gwx
                     ay += fp * gwy
+                    if rep and kind[j] != FLUID and r2 < rep_r2:
+                        s_ = 1.0 - r / prm.dx
+                        f_ = rep_k * s_ * s_ / r
+                        ax += f_ * dx
+                        ay += f_ * dy
                     if av:
                         # Walls are at rest here too: their ghost velocity is for the viscous term.
                         if kind[j] == FLUID:

@@ -45,17 +45,16 @@ def kick(pa, dt, prm):
     """V += dt a (and ρ += dt dρ/dt in the continuity form) for active fluid."""
     v, a, rho, drho, kind, active = pa.v, pa.a, pa.rho, pa.drho, pa.kind, pa.active
     cont = prm.density_form == CONTINUITY
-    # With p clamped at 0, density below ρ0 exerts no force and is never won back: fluid that thinned
-    # in a jet would carry a density deficit (−50 % seen in the dam's run-up) into the pool. Without
-    # tension a density below ρ0 only means a free surface, so it is floored at ρ0.
-    floor = prm.clamp_pressure
+    # ρ is not floored at ρ0 under the pressure clamp, although spray thins to −50 %: a floor resets
+    # each particle's compression history, so pairs that separate and meet again repel earlier than
+    # they attracted, and a block dropped on the floor gained 57 % energy on impact (measured).
+    # δ-SPH diffuses the deficit away once the spray rejoins the bulk.
     for i in range(v.shape[0]):
         if active[i] and kind[i] == FLUID:
             v[i, 0] += dt * a[i, 0]
             v[i, 1] += dt * a[i, 1]
             if cont:
-                r = rho[i] + dt * drho[i]
-                rho[i] = prm.rho0 if (floor and r < prm.rho0) else r
+                rho[i] += dt * drho[i]
 
 
 @jit

@@ -50,6 +50,7 @@ class Model:
     c0_factor: float = 10.0  # Tait c0 = c0_factor × the scene's largest expected speed
     gamma: float = 7.0
     clamp_pressure: bool = True  # against tensile clumping at fronts and free surfaces
+    wall_repulsion: float = 0.05  # K / c0² of the wall contact force (forces.py)
     av_alpha: float = 0.02  # Monaghan 1992 artificial viscosity, against impact splashes
     delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
     no_slip: bool = True
@@ -95,6 +96,7 @@ MODELS: dict[str, Model] = {
         gas_k=5.0 / 1000.0,  # Table 1: k = width/1000
         clamp_pressure=False,
         av_alpha=0.0,
+        wall_repulsion=0.0,
         delta=0.0,
         wall_damp=0.09,  # Table 1
         floor_damp=0.05,  # Table 1
@@ -152,7 +154,7 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         guard_speed = model.guard_speed_factor * max(model.v_max, c, expected_speed)
     first_dt = dt if dt is not None else (model.dt if model.dt > 0 else 0.1 * h / (c + expected_speed))
     return Params(
-        h=h, cw=cw, cg=cg, cl=cl, rho0=model.rho0, gx=gx, gy=gy,
+        h=h, dx=dx, cw=cw, cg=cg, cl=cl, rho0=model.rho0, gx=gx, gy=gy,
         eos=code(EOS, "eos", model.eos), k_gas=model.gas_k, c0=c, gamma=model.gamma,
         clamp_pressure=model.clamp_pressure,
         pressure_form=code(PRESSURE_FORMS, "pressure", model.pressure),
@@ -160,6 +162,7 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         mu=float(mu),
         density_form=code(DENSITY_FORMS, "density", model.density),
         av_alpha=model.av_alpha,
+        wall_repulsion=model.wall_repulsion,
         delta=model.delta,
         integrator=code(INTEGRATORS, "integrator", model.integrator),
         boundary=code(BOUNDARIES, "boundary", model.boundary),

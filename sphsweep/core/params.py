@@ -37,6 +37,7 @@ class Params(NamedTuple):
     """Every constant a step needs (SI units for `wcsph`; the report's units for `paper`)."""
 
     h: float  # kernel support radius (m)
+    dx: float  # particle spacing (m)
     cw: float  # poly6 coefficient (see kernels.py)
     cg: float  # spiky gradient coefficient
     cl: float  # viscosity Laplacian coefficient
@@ -52,6 +53,7 @@ class Params(NamedTuple):
     viscosity_form: int
     mu: float  # dynamic viscosity (Pa·s); 0 skips the viscous term
     density_form: int
+    wall_repulsion: float  # short-range wall contact force, K / c0² (0 skips it)
     av_alpha: float  # Monaghan artificial viscosity α (0 skips it)
     delta: float  # δ-SPH density diffusion coefficient (continuity form only; 0 skips it)
     integrator: int

@@ -43,7 +43,10 @@ def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], 
                                          {"long_name": "fluid particle y position", "units": "m"})
         data["particle_speed"] = xr.Variable(("snapshot", "particle"), pad("speed"),
                                              {"long_name": "fluid particle speed", "units": "m s-1"})
-        coords["snapshot_time"] = xr.Variable("snapshot", np.array([s["t"] for s in snapshots]),
+        coords["snapshot"] = xr.Variable("snapshot", np.arange(len(snapshots)),
+                                         {"long_name": "snapshot index"})
+        coords["particle"] = xr.Variable("particle", np.arange(n), {"long_name": "fluid particle (by id)"})
+        data["snapshot_time"] = xr.Variable("snapshot", np.array([s["t"] for s in snapshots]),
                                               {"long_name": "time of the snapshot", "units": "s"})
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update({k: _attr(v) for k, v in attrs.items()})
@@ -83,7 +86,7 @@ def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
 
     The dimensions are the keys in each case's `sweep_coords` attribute (scenario, viscosity, model
     and whatever else was swept); per-case status, reason and run totals become variables over
-    them. Without dask: each file is loaded, given its coordinates and combined with an outer join.
+    them. Without dask: each file is loaded, given its coordinates and merged with an outer join.
     """
     paths = find_cases(sweep_dir)
     if not paths:
@@ -114,8 +117,9 @@ def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
         ds.attrs = {}
         ds = ds.expand_dims({k: [coords.get(k, "")] for k in keys})
         combined.append(ds)
-    sweep = xr.combine_by_coords(combined, join="outer", combine_attrs="drop",
-                                 data_vars="all", coords="different", compat="no_conflicts")
+    # Each case is one point of the (scenario, viscosity, …) grid, so a merge with an outer join
+    # places it; combine_by_coords would also try to concatenate along time, which differs in length.
+    sweep = xr.merge(combined, join="outer", compat="no_conflicts", combine_attrs="drop")
     for k in ("status", "reason", "case_dir"):
         sweep[k] = sweep[k].fillna("").astype(str)
     sweep.attrs = {"title": "sphsweep gathered sweep", "sweep_dir": str(sweep_dir),
