@@ -5,6 +5,25 @@ defaults:
   - model: wcsph
   - _self_
 
+# Every key a scenario may have, unset. The scenario files (conf/scenario/) fill in theirs; a key
+# left null is not given. It is here, and not in the defaults list, so that `+scenario=dam` works
+# as written and `scenario.n_particles=2000` can be overridden in a sweep over scenarios too
+# (Hydra composes the sweep's own config before it knows the scenario).
+scenario:
+  name: null
+  n_particles: null
+  spacing: null
+  duration: null
+  output_every: null
+  column_width: null
+  column_height: null
+  tank_width: null
+  nozzle_x: null
+  nozzle_y: null
+  nozzle_width: null
+  speed: null
+  start: null
+
 viscosity: 0.25      # dynamic viscosity mu: Pa s for wcsph, the report's units for paper
 recording: true      # write particles.rrd (Rerun)
 record_every: 1      # log every k-th output frame to the recording

@@ -248,12 +248,13 @@ def _format(e: OmegaConfBaseException, prefix: str = "") -> str:
 
 def validate(cfg: DictConfig) -> RunConfig:
     """Check a composed config and turn it into a `RunConfig`, or raise ConfigError / ValueError."""
-    if "scenario" not in cfg or OmegaConf.is_missing(cfg, "scenario") or cfg.scenario is None:
+    name = OmegaConf.select(cfg, "scenario.name", default=None)
+    if name is None:
         raise ConfigError("scenario", None, "+scenario=" + "|".join(sorted(SCENES))
                           + " (or +experiment=fig1)")
     raw = OmegaConf.to_container(cfg, resolve=True)
-    scen = raw.pop("scenario")
-    name = scen.get("name") if isinstance(scen, dict) else scen
+    # Keys left null in conf/config.yaml's scenario node were not given.
+    scen = {k: v for k, v in raw.pop("scenario").items() if v is not None}
     if name not in SCENE_SCHEMAS:
         raise ConfigError("scenario", name, "one of " + str(sorted(SCENES)))
     try:

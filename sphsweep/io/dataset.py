@@ -122,6 +122,12 @@ def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
     sweep = xr.merge(combined, join="outer", compat="no_conflicts", combine_attrs="drop")
     for k in ("status", "reason", "case_dir"):
         sweep[k] = sweep[k].fillna("").astype(str)
+    # A key set on the command line but not swept (one value in every case) is kept as a scalar
+    # coordinate, not a dimension of length 1; scenario, viscosity and model always stay dimensions.
+    for k in keys[3:]:
+        if sweep.sizes[k] == 1:
+            sweep = sweep.squeeze(k)
+    keys = [k for k in keys if k in sweep.dims]
     sweep.attrs = {"title": "sphsweep gathered sweep", "sweep_dir": str(sweep_dir),
                    "n_cases": len(paths), "dimensions": json.dumps(keys)}
     if out is not None:

@@ -77,3 +77,21 @@ class Recording:
             os.replace(self.tmp, self.path)
         elif self.tmp.exists():
             self.tmp.unlink()
+
+
+def particle_frames(path: Path) -> list[tuple[int, int]]:
+    """Read an .rrd back without a viewer: (frame, number of particles) for every logged frame.
+
+    `rerun rrd verify` passes on an empty file, so the tests read the points themselves.
+    """
+    from rerun.chunk import RrdReader
+
+    out = []
+    for chunk in RrdReader(str(path)).store().stream():
+        if str(chunk.entity_path) != "/particles":
+            continue
+        rb = chunk.to_record_batch()
+        frames = rb.column("frame").to_pylist()
+        positions = rb.column("Points2D:positions").to_pylist()
+        out.extend((int(f), len(p)) for f, p in zip(frames, positions))
+    return sorted(out)

@@ -1,0 +1,165 @@
+"""The real command in a subprocess on tiny configurations, and what it wrote."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphsweep.io.recording import particle_frames
+
+ROOT = Path(__file__).resolve().parents[2]
+# Tiny cases: 120 particles, a short run, a few outputs; a few seconds each.
+TINY = ["scenario.n_particles=120", "scenario.duration=0.8", "scenario.output_every=0.1",
+        "snapshots=2"]
+
+
+def case_dir(sweep_dir: Path, scene: str, viscosity: str) -> Path:
+    """The one case folder of scene at viscosity (Hydra names it after every override)."""
+    found = [p for p in (sweep_dir / scene).iterdir() if f"viscosity={viscosity}" in p.name.split(",")]
+    assert len(found) == 1, found
+    return found[0]
+
+
+def sphsweep(*args, cwd=ROOT, check=False, timeout=600):
+    env = dict(os.environ, HYDRA_FULL_ERROR="0", NUMBA_NUM_THREADS="1")
+    return subprocess.run([sys.executable, "-m", "sphsweep", *args], cwd=cwd, capture_output=True,
+                          text=True, timeout=timeout, env=env, check=check)
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    """A 2 × 2 multirun (dam, single_stream × two viscosities) with the basic launcher."""
+    d = tmp_path_factory.mktemp("sweep")
+    r = sphsweep("+scenario=dam,single_stream", "viscosity=0.25,2.5", *TINY,
+                 f"hydra.sweep.dir={d}", "-m")
+    assert r.returncode == 0, r.stderr[-3000:]
+    return d, r
+
+
+def test_no_scenario_is_one_line_and_lists_them():
+    r = sphsweep()
+    assert r.returncode == 2
+    lines = [line for line in r.stderr.strip().splitlines() if line]
+    assert len(lines) == 1, r.stderr
+    for name in ("dam", "single_stream", "multi_stream"):
+        assert name in lines[0]
+    assert "Traceback" not in r.stderr + r.stdout
+
+
+def test_case_files_and_units(sweep):
+    d, _ = sweep
+    case = case_dir(d, "dam", "0.25")
+    assert {p.name for p in case.iterdir()} >= {"diagnostics.nc", "particles.rrd", ".hydra"}
+    assert (case / ".hydra" / "config.yaml").exists()
+    ds = xr.open_dataset(case / "diagnostics.nc")
+    expected = {"kinetic_energy": "J m-1", "potential_energy": "J m-1", "front_position": "m",
+                "front_z_over_a": "1", "column_height": "m", "density_mean": "kg m-3",
+                "density_min": "kg m-3", "density_max": "kg m-3", "density_error_max": "1",
+                "max_speed": "m s-1", "dt": "s", "n_active": "1", "mean_neighbours": "1",
+                "wall_time": "s"}
+    for name, units in expected.items():
+        assert ds[name].attrs["units"] == units, name
+        assert ds[name].attrs["long_name"]
+    assert ds["time"].attrs["units"] == "s"
+    # Outputs on the exact grid k · every (every = 0.1 √(L/g)).
+    every = 0.1 * np.sqrt(1.0 / 9.81)
+    np.testing.assert_allclose(ds["time"].values, every * np.arange(ds.sizes["time"]), rtol=1e-12)
+    assert ds.attrs["status"] == "completed"
+    assert "viscosity: 0.25" in ds.attrs["config"]
+    assert json.loads(ds.attrs["versions"])["numba"]
+    # The stream has no front diagnostics: it does not compute what it does not need.
+    st = xr.open_dataset(case_dir(d, "single_stream", "0.25") / "diagnostics.nc")
+    assert "front_position" not in st and "pool_height" in st
+
+
+def test_viscosities_differ(sweep):
+    d, _ = sweep
+    ke = [xr.open_dataset(case_dir(d, "dam", v) / "diagnostics.nc")["kinetic_energy"].values
+          for v in ("0.25", "2.5")]
+    # Ten times the viscosity must show in the energy, not at round-off: 1 % of the peak.
+    assert np.abs(ke[0] - ke[1]).max() > 0.01 * max(ke[0].max(), ke[1].max())
+
+
+def test_recording_holds_every_frame_and_particle(sweep):
+    d, _ = sweep
+    ds = xr.open_dataset(case_dir(d, "dam", "0.25") / "diagnostics.nc")
+    frames = particle_frames(case_dir(d, "dam", "0.25") / "particles.rrd")
+    assert [f for f, _ in frames] == list(range(ds.sizes["time"]))
+    assert {n for _, n in frames} == {int(ds["n_active"].values[0])}
+    # The stream's particle count grows as it pours, frame by frame as in the diagnostics.
+    sd = xr.open_dataset(case_dir(d, "single_stream", "0.25") / "diagnostics.nc")
+    sf = particle_frames(case_dir(d, "single_stream", "0.25") / "particles.rrd")
+    assert [n for _, n in sf] == [int(v) for v in sd["n_active"].values]
+    ids = set()
+    from rerun.chunk import RrdReader
+
+    for v in ("0.25", "2.5"):
+        ids |= {r.recording_id for r in RrdReader(str(case_dir(d, "dam", v) / "particles.rrd")).recordings()}
+    assert len(ids) == 2
+
+
+def test_sweep_dataset(sweep):
+    d, r = sweep
+    ds = xr.open_dataset(d / "sweep.nc")
+    assert list(ds["status"].dims) == ["scenario", "viscosity", "model"]
+    assert sorted(ds["scenario"].values.tolist()) == ["dam", "single_stream"]  # not truncated
+    assert ds["viscosity"].values.tolist() == [0.25, 2.5]
+    assert (ds["status"].values == "completed").all()
+    assert ds["kinetic_energy"].dims == ("scenario", "viscosity", "model", "time")
+    for name in ("fig1_snapshots.png", "kinetic_energy.png", "dam_front.png"):
+        assert (d / name).stat().st_size > 10_000
+    assert "completed" in r.stdout and "final KE" in r.stdout
+
+
+def test_gather_standalone_matches(sweep, tmp_path):
+    d, _ = sweep
+    before = xr.open_dataset(d / "sweep.nc").load()
+    r = subprocess.run([sys.executable, "-m", "sphsweep.gather", str(d)], capture_output=True,
+                       text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    after = xr.open_dataset(d / "sweep.nc").load()
+    xr.testing.assert_identical(before, after)
+
+
+def test_failing_case_is_recorded_and_others_complete(tmp_path):
+    r = sphsweep("+scenario=dam", "viscosity=0.25,2.5", "inject_fault=none,raise", *TINY,
+                 f"hydra.sweep.dir={tmp_path}", "-m")
+    assert r.returncode != 0
+    assert "did not complete" in r.stderr and "inject_fault=raise" in r.stderr
+    ds = xr.open_dataset(tmp_path / "sweep.nc")
+    status = ds["status"].sel(model="wcsph")
+    assert (status.sel(inject_fault="none").values == "completed").all()
+    assert (status.sel(inject_fault="raise").values == "failed").all()
+    assert "deliberate failure" in str(ds["reason"].sel(inject_fault="raise").values)
+
+
+def test_notebook_runs_on_the_sweep(sweep):
+    import nbclient
+    import nbformat
+
+    d, _ = sweep
+    nb = nbformat.read(ROOT / "notebooks" / "compare_sweep.ipynb", as_version=4)
+    os.environ["SWEEP_NC"] = str(d / "sweep.nc")
+    client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                                     resources={"metadata": {"path": str(ROOT)}})
+    client.execute()
+    out = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    assert "front samples:" in out
+
+
+def test_joblib_launcher_gives_the_same_results(sweep, tmp_path):
+    d, _ = sweep
+    r = sphsweep("+scenario=dam,single_stream", "viscosity=0.25,2.5", *TINY,
+                 f"hydra.sweep.dir={tmp_path}", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+                 "-m")
+    assert r.returncode == 0, r.stderr[-3000:]
+    a = xr.open_dataset(d / "sweep.nc")
+    b = xr.open_dataset(tmp_path / "sweep.nc")
+    # Same config, one thread per case: bit-identical physics; only wall times differ.
+    for name in ("kinetic_energy", "front_position", "density_max", "n_active", "particle_x"):
+        xr.testing.assert_equal(a[name], b[name])
