@@ -9,13 +9,17 @@ import sys
 from pathlib import Path
 
 import hydra
+from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from .config import ConfigError, validate
+from .config import ConfigError, ModelConfig, validate
 from .run import run_case
 
 log = logging.getLogger("sphsweep")
+
+# The model group's schema: conf/model/*.yaml start from it, so every model.* key is typed.
+ConfigStore.instance().store(group="model", name="model_schema", node=ModelConfig)
 
 CONF = str(Path(__file__).resolve().parents[2] / "conf")
 EXCLUDED = {"scenario", "experiment"}

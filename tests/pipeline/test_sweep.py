@@ -163,3 +163,15 @@ def test_joblib_launcher_gives_the_same_results(sweep, tmp_path):
     # Same config, one thread per case: bit-identical physics; only wall times differ.
     for name in ("kinetic_energy", "front_position", "density_max", "n_active", "particle_x"):
         xr.testing.assert_equal(a[name], b[name])
+
+
+def test_submitit_local_launcher_gives_the_same_results(sweep, tmp_path):
+    d, _ = sweep
+    r = sphsweep("+scenario=dam,single_stream", "viscosity=0.25,2.5", *TINY,
+                 f"hydra.sweep.dir={tmp_path}", "hydra/launcher=submitit_local",
+                 "hydra.launcher.timeout_min=10", "-m")
+    assert r.returncode == 0, r.stderr[-3000:]
+    a = xr.open_dataset(d / "sweep.nc")
+    b = xr.open_dataset(tmp_path / "sweep.nc")
+    for name in ("kinetic_energy", "front_position", "density_max", "n_active", "particle_x"):
+        xr.testing.assert_equal(a[name], b[name])

@@ -1,0 +1,38 @@
+"""Bad input is refused before any compute, in one line naming the key, the value and what is allowed."""
+
+import pytest
+
+from tests.pipeline.test_sweep import sphsweep
+
+CASES = [
+    (["viscosity=-1"], "viscosity=-1.0 is not allowed; allowed: a dynamic viscosity from 0"),
+    (["viscosity=abc"], "viscosity"),
+    (["model=nope"], "model"),
+    (["+foo=1"], "foo"),
+    (["+scenario.n_particlez=5"], "n_particlez"),
+    (["scenario.n_particles=0"], "scenario.n_particles=0 is not allowed"),
+    (["scenario.n_particles=100000000"], "scenario.n_particles=100000000 is not allowed"),
+    (["scenario.duration=0"], "scenario.duration=0.0 is not allowed; allowed: a finite number > 0"),
+    (["scenario.output_every=10"], "scenario.output_every=10.0 is not allowed; allowed: at most scenario.duration"),
+    (["scenario.spacing=-0.01"], "scenario.spacing=-0.01 is not allowed"),
+    (["model.h_over_dx=9"], "model.h_over_dx=9.0 is not allowed; allowed: 1 to 5 spacings"),
+    (["model.kernel=cubic"], "model.kernel='cubic' is not allowed; allowed: one of ['muller2d', 'report3d']"),
+    (["model.timestep=fixed"], "model.dt=None is not allowed"),
+    (["threads=0"], "threads=0 is not allowed"),
+]
+
+
+@pytest.mark.parametrize("overrides, message", CASES, ids=[" ".join(c[0]) for c in CASES])
+def test_bad_input_one_line(overrides, message, tmp_path):
+    r = sphsweep("+scenario=dam", *overrides, f"hydra.run.dir={tmp_path}")
+    assert r.returncode != 0
+    err = r.stderr.strip()
+    assert message in err, err
+    assert "Traceback" not in err
+    assert not (tmp_path / "diagnostics.nc").exists()
+
+
+def test_emitter_outside_the_tank(tmp_path):
+    r = sphsweep("+scenario=single_stream", "scenario.nozzle_x=1.5", f"hydra.run.dir={tmp_path}")
+    assert r.returncode == 2
+    assert "scenario.nozzle_x=1.5 is not allowed; allowed: inside the tank" in r.stderr
