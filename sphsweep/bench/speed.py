@@ -31,7 +31,8 @@ def build(model: str, n: int, mu: float):
     return case, Solver(case.particles, case.domain, case.params, case.emitters)
 
 
-def measure(model: str, n: int, mu: float, threads: int, steps: int, repeats: int) -> dict:
+def measure(model: str, n: int, mu: float, threads: int, steps: int, repeats: int,
+            warmup: int = 300) -> dict:
     """Best and median of `repeats` runs of `steps` steps from the same start (after a warm-up)."""
     numba.set_num_threads(threads)
     t0 = time.perf_counter()
@@ -41,8 +42,8 @@ def measure(model: str, n: int, mu: float, threads: int, steps: int, repeats: in
     walls, rates, nnb = [], [], []
     for _ in range(repeats):
         case, s = build(model, n, mu)
-        # Start from a moving state (the collapse under way), as a real run spends its time there.
-        s.advance_to(0.1 * case.end_time)
+        # Start from a moving state (the collapse begun), not the ordered lattice of t = 0.
+        s.advance_to(float("inf"), max_steps=warmup)
         before, w0 = s.particle_steps, s.wall_s
         s.advance_to(float("inf"), max_steps=steps)
         wall = s.wall_s - w0

@@ -104,6 +104,17 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
     hs = 0.5 * h
     av_coef = prm.av_alpha * prm.c0 * hs
     eta2_s = 0.01 * hs * hs
+    # Per-particle factors computed once, so the pair loop multiplies instead of dividing.
+    n = x.shape[0]
+    irho = np.empty(n)
+    prho2 = np.empty(n)
+    vol = np.empty(n)
+    for k in numba.prange(n_grid):
+        j = order[k]
+        ir = 1.0 / rho[j]
+        irho[j] = ir
+        prho2[j] = p[j] * ir * ir
+        vol[j] = mass[j] * ir
     for k in numba.prange(n_grid):
         i = order[k]
         if kind[i] != FLUID:
@@ -116,8 +127,9 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
         vxi = v[i, 0]
         vyi = v[i, 1]
         rhoi = rho[i]
+        irhoi = irho[i]
         pi_ = p[i]
-        pi_rho2 = pi_ / (rhoi * rhoi)
+        pi_rho2 = prho2[i]
         ax = 0.0
         ay = 0.0
         div = 0.0
@@ -146,11 +158,10 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
                     gwx = gw * dx
                     gwy = gw * dy
                     mj = mass[j]
-                    rhoj = rho[j]
                     if momentum:
-                        fp = -mj * (pi_rho2 + p[j] / (rhoj * rhoj))
+                        fp = -mj * (pi_rho2 + prho2[j])
                     else:
-                        fp = -mj * (pi_ + p[j]) / (2.0 * rhoi * rhoj)
+                        fp = -0.5 * mj * (pi_ + p[j]) * irhoi * irho[j]
                     ax += fp * gwx
                     ay += fp * gwy
                     if rep and kind[j] != FLUID and r2 < rep_r2:
@@ -158,33 +169,37 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
                         f_ = rep_k * s_ * s_ / r
                         ax += f_ * dx
                         ay += f_ * dy
+                    wall_j = kind[j] != FLUID
                     if av:
                         # Walls are at rest here too: their ghost velocity is for the viscous term.
-                        if kind[j] == FLUID:
-                            vdx = (vxi - v[j, 0]) * dx + (vyi - v[j, 1]) * dy
-                        else:
+                        if wall_j:
                             vdx = vxi * dx + vyi * dy
+                        else:
+                            vdx = (vxi - v[j, 0]) * dx + (vyi - v[j, 1]) * dy
                         if vdx < 0.0:
-                            pij = -av_coef * vdx / (r2 + eta2_s) / (0.5 * (rhoi + rhoj))
+                            pij = -av_coef * vdx / ((r2 + eta2_s) * 0.5 * (rhoi + rho[j]))
                             ax -= mj * pij * gwx
                             ay -= mj * pij * gwy
+                    # x_ij · ∇W_ij = gw r²
+                    if visc != 0 or diffusion:
+                        ie = 1.0 / (r2 + eta2)
                     if visc != 0:
                         vx = vxi - v[j, 0]
                         vy = vyi - v[j, 1]
                         if visc == VISC_MORRIS:
-                            fv = mj * two_mu * (dx * gwx + dy * gwy) / (rhoi * rhoj * (r2 + eta2))
+                            fv = mj * two_mu * gw * r2 * irhoi * irho[j] * ie
                         else:
-                            fv = -prm.mu * mj * cl * q / (rhoi * rhoj)
+                            fv = -prm.mu * mj * cl * q * irhoi * irho[j]
                         ax += fv * vx
                         ay += fv * vy
                     if continuity:
                         # Walls are at rest: their ghost velocity is for the viscous term only.
-                        if kind[j] == FLUID:
-                            div += mj / rhoj * ((vxi - v[j, 0]) * gwx + (vyi - v[j, 1]) * gwy)
-                            if diffusion:
-                                dif += mj / rhoj * (-2.0 * (rhoj - rhoi) / (r2 + eta2)) * (dx * gwx + dy * gwy)
+                        if wall_j:
+                            div += vol[j] * (vxi * gwx + vyi * gwy)
                         else:
-                            div += mj / rhoj * (vxi * gwx + vyi * gwy)
+                            div += vol[j] * ((vxi - v[j, 0]) * gwx + (vyi - v[j, 1]) * gwy)
+                            if diffusion:
+                                dif += vol[j] * (-2.0 * (rho[j] - rhoi) * ie) * gw * r2
         a[i, 0] = ax + gx
         a[i, 1] = ay + gy
         nnb[i] = cnt
