@@ -175,3 +175,12 @@ def test_submitit_local_launcher_gives_the_same_results(sweep, tmp_path):
     b = xr.open_dataset(tmp_path / "sweep.nc")
     for name in ("kinetic_energy", "front_position", "density_max", "n_active", "particle_x"):
         xr.testing.assert_equal(a[name], b[name])
+
+
+def test_single_run_without_recording(tmp_path):
+    r = sphsweep("+scenario=multi_stream", "recording=false", *TINY, f"hydra.run.dir={tmp_path}")
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert (tmp_path / "diagnostics.nc").exists()
+    assert not list(tmp_path.glob("*.rrd*"))
+    ds = xr.open_dataset(tmp_path / "diagnostics.nc")
+    assert ds.attrs["status"] == "completed" and ds["n_active"].values[-1] > 0
