@@ -29,6 +29,8 @@ recording: true      # write particles.rrd (Rerun)
 record_every: 1      # log every k-th output frame to the recording
 snapshots: 4         # particle snapshots kept in diagnostics.nc, evenly over the run
 threads: 1           # numba threads per case (parallel sweeps: one per case is best)
+overwrite: false     # rerun cases already completed with the same config (default: skip them)
+progress: true       # progress bar per case (a log line every 10 % when not on a terminal)
 inject_fault: none   # testing only: none | raise | diverge
 
 hydra:

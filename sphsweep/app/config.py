@@ -18,9 +18,23 @@ from ..core.params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, PRESSURE
 from ..core.kernels import KERNELS
 from ..scenes import SCENES
 
-# A case may not need more than this much memory for its particle arrays (bytes per particle is
-# about 150; 2 GiB is ~10 million particles), so a typo'd n_particles fails at once.
-MAX_PARTICLES = 5_000_000
+# Memory per fluid particle of a case. Measured (peak RSS growth of a wcsph dam, solver built and
+# stepped): 480 B per fluid particle at 200,000 (wall particles included), about 200 B at the
+# margin; 1,200 B leaves room for the diagnostics, snapshots and recording buffers.
+BYTES_PER_PARTICLE = 1200
+
+
+def memory_bytes() -> int:
+    """Physical memory of this machine (bytes)."""
+    import os
+
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return 8 << 30
+
+
+MAX_PARTICLES = memory_bytes() // 2 // BYTES_PER_PARTICLE
 
 
 class ConfigError(ValueError):
@@ -198,7 +212,8 @@ assert set(SCENE_SCHEMAS) == set(SCENES)
 def check_common(sc):
     if not (isinstance(sc.n_particles, int) and 1 <= sc.n_particles <= MAX_PARTICLES):
         raise ConfigError("scenario.n_particles", sc.n_particles,
-                          f"an integer from 1 to {MAX_PARTICLES:,} (memory)")
+                          f"an integer from 1 to {MAX_PARTICLES:,} (about {BYTES_PER_PARTICLE} B each "
+                          f"must fit in half of this machine's {memory_bytes() / 2**30:.0f} GiB)")
     positive("scenario.spacing", sc.spacing, allow_none=True)
     positive("scenario.duration", sc.duration)
     positive("scenario.output_every", sc.output_every)
@@ -218,6 +233,8 @@ class AppConfig:
     record_every: int = 1  # log every k-th output to the recording
     snapshots: int = 4  # particle snapshots kept in diagnostics.nc (evenly over the run)
     threads: int = 1  # numba threads per case
+    overwrite: bool = False  # rerun a case already completed (or diverged) with the same config
+    progress: bool = True  # a progress bar (or, off a terminal, a log line every 10 %) per case
     inject_fault: str = "none"  # for testing failure isolation: none | raise | diverge
 
 
@@ -237,6 +254,8 @@ class RunConfig:
     record_every: int
     snapshots: int
     threads: int
+    overwrite: bool
+    progress: bool
     inject_fault: str
 
 
@@ -285,4 +304,5 @@ def validate(cfg: DictConfig) -> RunConfig:
     return RunConfig(scene=name, scene_params=params, model=mc.build(), model_config=asdict(mc),
                      viscosity=float(v), recording=bool(app.recording),
                      record_every=int(app.record_every), snapshots=int(app.snapshots),
-                     threads=int(app.threads), inject_fault=app.inject_fault)
+                     threads=int(app.threads), overwrite=bool(app.overwrite),
+                     progress=bool(app.progress), inject_fault=app.inject_fault)

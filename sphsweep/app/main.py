@@ -40,6 +40,25 @@ def sweep_coords(cfg: DictConfig, run, overrides: list[str]) -> dict:
     return coords
 
 
+def preflight(argv: list[str]) -> None:
+    """Refuse, before Hydra starts, an output folder that is an existing file (Hydra's own error
+    is a traceback from mkdir)."""
+    for arg in argv:
+        for key in ("hydra.run.dir", "hydra.sweep.dir"):
+            if arg.startswith(key + "="):
+                value = arg.split("=", 1)[1]
+                if Path(value).exists() and not Path(value).is_dir():
+                    print(f"sphsweep: error: {key}={value!r} is not allowed; allowed: a folder "
+                          "(that one is a file)", file=sys.stderr)
+                    sys.exit(2)
+
+
+def cli() -> None:
+    """The console entry point: `python -m sphsweep ...`."""
+    preflight(sys.argv[1:])
+    main()
+
+
 @hydra.main(version_base="1.3", config_path=CONF, config_name="config")
 def main(cfg: DictConfig):
     try:

@@ -57,10 +57,87 @@ def git_revision() -> str:
         return ""
 
 
+FINAL = ("completed", "diverged")
+
+
+def previous_result(out_dir: Path, config_yaml: str, case_name: str) -> CaseResult | None:
+    """The recorded outcome of this case if it already ran to a final status with the same config.
+
+    A diverged case is final too (the same config diverges the same way); a failed one is rerun.
+    """
+    path = out_dir / "diagnostics.nc"
+    if not path.exists():
+        return None
+    import xarray as xr
+
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            attrs = dict(ds.attrs)
+            ke = float(ds["kinetic_energy"].values[-1]) if "kinetic_energy" in ds and ds.sizes.get("time") else math.nan
+    except (OSError, ValueError, KeyError):
+        return None
+    if attrs.get("status") not in FINAL or strip_switches(attrs.get("config", "")) != strip_switches(config_yaml):
+        return None
+    return CaseResult(case_name, str(attrs["status"]), str(attrs.get("reason", "")),
+                      float(attrs.get("t_end_reached", math.nan)), int(attrs.get("steps", 0)),
+                      float(attrs.get("wall_s", math.nan)), ke)
+
+
+def strip_switches(config_yaml: str) -> str:
+    """The config without the keys that do not change results (overwrite, progress)."""
+    return "\n".join(line for line in config_yaml.splitlines()
+                     if not line.startswith(("overwrite:", "progress:")))
+
+
+def clean_stale(out_dir: Path) -> None:
+    """Remove temporary files an interrupted earlier attempt left (they never look complete)."""
+    for p in out_dir.glob(".*.tmp-*"):
+        p.unlink(missing_ok=True)
+
+
+class Progress:
+    """A per-case progress bar of simulated time (tqdm on a terminal, else a log line every 10 %)."""
+
+    def __init__(self, name: str, end_time: float):
+        import sys
+
+        self.name, self.end, self.next_pct = name, end_time, 10
+        self.bar = None
+        if sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=end_time, desc=name, unit="s sim", leave=False,
+                            bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
+
+    def __call__(self, sv) -> None:
+        if self.bar is not None:
+            self.bar.update(sv.t - self.bar.n)
+        elif self.end > 0 and 100 * sv.t / self.end >= self.next_pct:
+            log.info("%s: %3d %% (t = %.4g of %.4g s, %d steps)", self.name,
+                     int(100 * sv.t / self.end), sv.t, self.end, sv.step_count)
+            while self.next_pct <= 100 * sv.t / self.end:
+                self.next_pct += 10
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
 def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml: str) -> CaseResult:
-    """Run one validated case into out_dir, writing diagnostics.nc and particles.rrd."""
+    """Run one validated case into out_dir, writing diagnostics.nc and particles.rrd.
+
+    A case already completed (or diverged) with the same resolved config is skipped and its
+    recorded outcome returned, unless run.overwrite.
+    """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    if not run.overwrite:
+        done = previous_result(out_dir, config_yaml, case_name)
+        if done is not None:
+            log.info("%s: already %s with this config, skipped (overwrite=true reruns it)",
+                     case_name, done.status)
+            return done
+    clean_stale(out_dir)
     numba.set_num_threads(min(run.threads, numba.config.NUMBA_NUM_THREADS))
     records, times, snapshots = [], [], []
     status, reason, t_fail = "failed", "", math.nan
@@ -99,7 +176,15 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
             if run.inject_fault == "raise" and k == 3:
                 raise RuntimeError("inject_fault=raise: a deliberate failure at output 3")
 
-        res = solver.run(case.end_time, [observe], every=every)
+        observers = [observe]
+        if run.progress:
+            progress = Progress(case_name, case.end_time)
+            observers.append(progress)
+        try:
+            res = solver.run(case.end_time, observers, every=every)
+        finally:
+            if run.progress:
+                progress.close()
         status, reason = res.status, res.reason
         if status == "diverged":
             t_fail = solver.t_stop

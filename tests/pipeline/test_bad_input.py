@@ -19,6 +19,16 @@ CASES = [
     (["model.kernel=cubic"], "model.kernel='cubic' is not allowed; allowed: one of ['muller2d', 'report3d']"),
     (["model.timestep=fixed"], "model.dt=None is not allowed"),
     (["threads=0"], "threads=0 is not allowed"),
+    (["model.safety=0"], "model.safety=0.0 is not allowed; allowed: a finite number > 0"),
+    (["model.c0_factor=-1"], "model.c0_factor=-1.0 is not allowed"),
+    (["viscosity=nan"], "viscosity=nan is not allowed"),
+    (["scenario.column_width=2"], "scenario.column_width=2.0 is not allowed; allowed: at most scenario.tank_width"),
+    (["record_every=0"], "record_every=0 is not allowed"),
+    (["snapshots=0"], "snapshots=0 is not allowed"),
+    (["inject_fault=bogus"], "inject_fault='bogus' is not allowed; allowed: one of"),
+    (["model.reorder_every=-1"], "model.reorder_every=-1 is not allowed"),
+    (["scenario.n_partcles=5"], "n_partcles"),
+    (["model.h_over_dx=abc"], "model.h_over_dx"),
 ]
 
 
@@ -36,3 +46,24 @@ def test_emitter_outside_the_tank(tmp_path):
     r = sphsweep("+scenario=single_stream", "scenario.nozzle_x=1.5", f"hydra.run.dir={tmp_path}")
     assert r.returncode == 2
     assert "scenario.nozzle_x=1.5 is not allowed; allowed: inside the tank" in r.stderr
+
+
+@pytest.mark.parametrize("overrides, message", [
+    (["+scenario=single_stream", "scenario.nozzle_y=5"], "scenario.nozzle_y=5.0 is not allowed; allowed: inside the tank"),
+    (["+scenario=multi_stream", "scenario.start=[0.0]"], "scenario.nozzle_x=[0.2, 0.5, 0.8] is not allowed; allowed: as many entries"),
+    (["+scenario=nope"], "nope"),
+])
+def test_bad_scene_input(overrides, message, tmp_path):
+    r = sphsweep(*overrides, f"hydra.run.dir={tmp_path}")
+    assert r.returncode != 0
+    assert message in r.stderr, r.stderr
+
+
+def test_output_folder_that_is_a_file(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    for key in ("hydra.run.dir", "hydra.sweep.dir"):
+        r = sphsweep("+scenario=dam", f"{key}={f}", *(["-m"] if "sweep" in key else []))
+        assert r.returncode == 2
+        assert r.stderr.strip() == (f"sphsweep: error: {key}={str(f)!r} is not allowed; "
+                                    "allowed: a folder (that one is a file)")
