@@ -29,6 +29,8 @@ CASES = [
     (["model.reorder_every=-1"], "model.reorder_every=-1 is not allowed"),
     (["scenario.n_partcles=5"], "n_partcles"),
     (["model.h_over_dx=abc"], "model.h_over_dx"),
+    (["model.h_over_dx=0"], "model.h_over_dx=0.0 is not allowed; allowed: a finite number > 0"),
+    (["model.timestep=fixed", "model.dt=-1"], "model.dt=-1.0 is not allowed; allowed: a finite number > 0"),
 ]
 
 

@@ -20,7 +20,11 @@ def case_dirs(d):
     return sorted(p for p in (d / "dam").iterdir()) if (d / "dam").exists() else []
 
 
-def test_interrupted_sweep_resumes_and_loses_nothing(tmp_path):
+import pytest
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_interrupted_sweep_resumes_and_loses_nothing(tmp_path, sig):
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
     cmd = [sys.executable, "-m", "sphsweep", *SLOW, f"hydra.sweep.dir={tmp_path}", "-m"]
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -35,7 +39,7 @@ def test_interrupted_sweep_resumes_and_loses_nothing(tmp_path):
         time.sleep(0.05)
     else:
         raise AssertionError("the sweep never reached its second case")
-    os.killpg(proc.pid, signal.SIGTERM)
+    os.killpg(proc.pid, sig)
     proc.communicate(timeout=60)
     assert proc.returncode != 0
     dirs = case_dirs(tmp_path)
