@@ -106,6 +106,10 @@ def paper_step(pa, g, cs, order, cell_of, prm, table, t, dt):
     x, v, a, xp, kind, active = pa.x, pa.v, pa.a, pa.x_prev, pa.kind, pa.active
     n = x.shape[0]
     half_dt2 = 0.5 * dt * dt
+    # Emit first: a particle activated after X_prev is saved would take its parked position as
+    # X_prev and leave with V = (X − X_prev)/dt of hundreds (tests/unit/test_solver.py).
+    if table.shape[0] > 0:
+        emit(pa, table, t, prm)
     for i in range(n):
         if active[i] and kind[i] == FLUID:
             xp[i, 0] = x[i, 0]
@@ -116,8 +120,6 @@ def paper_step(pa, g, cs, order, cell_of, prm, table, t, dt):
         wrap_periodic(x, kind, active, prm)
     if prm.boundary == CLAMP_DAMP:
         clamp_damp(x, v, kind, active, prm)
-    if table.shape[0] > 0:
-        emit(pa, table, t + dt, prm)
     n_grid = evaluate(pa, g, cs, order, cell_of, prm, 0.0, 0.0)
     dt2 = dt * dt
     lx = prm.xmax - prm.xmin

@@ -60,6 +60,18 @@ def test_dam_break_no_leak_and_mass_kept(model):
     assert s.state.x[fl, 0].max() > 1.04 * case.info["column_width"]
 
 
+@pytest.mark.parametrize("model", ["wcsph", "paper"])
+def test_emitted_particles_leave_the_nozzle_at_its_speed(model):
+    case, s = make("single_stream", model, n_particles=200, duration=0.3)
+    speed = case.info["stream_speed"]
+    s.run(case.end_time, every=case.output_every)
+    assert s.status == "completed", s.reason
+    fl = s.state.fluid
+    v = np.hypot(*s.state.v[fl].T)
+    # Free fall from the nozzle for 0.3 √(L/g) adds at most 0.3 √(gL): no particle may be faster.
+    assert v.max() < speed + 0.31 * math.sqrt(case.info["g"] * case.info["L"])
+
+
 def test_emitted_mass_is_whole_particles():
     case, s = make("single_stream", "wcsph", n_particles=200, duration=1.0)
     m = case.info["mass"]
