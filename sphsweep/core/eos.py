@@ -12,7 +12,9 @@ import math
 
 import numpy as np
 
-from .jit import jit
+import numba
+
+from .jit import jit, pjit
 from .params import EOS
 from .state import FLUID
 
@@ -24,7 +26,14 @@ TAIT = EOS["tait"]
 def pressure(rho, prm):
     """p(ρ) (Pa) for one density (kg/m³), with the clamp if asked for."""
     if prm.eos == TAIT:
-        p = prm.c0 * prm.c0 * prm.rho0 / prm.gamma * ((rho / prm.rho0) ** prm.gamma - 1.0)
+        r = rho / prm.rho0
+        if prm.gamma == 7.0:
+            # The usual exponent by multiplication: pow() was the costliest part of this pass.
+            r2 = r * r
+            rg = r2 * r2 * r2 * r
+        else:
+            rg = r**prm.gamma
+        p = prm.c0 * prm.c0 * prm.rho0 / prm.gamma * (rg - 1.0)
     else:
         p = prm.k_gas * (rho - prm.rho0)
     if prm.clamp_pressure and p < 0.0:
@@ -53,10 +62,10 @@ def sound_speed(prm):
     return math.sqrt(prm.k_gas)
 
 
-@jit
+@pjit
 def update_pressure(rho, p, kind, active, prm):
     """p_i = p(ρ_i) for every active fluid particle (walls get theirs from boundary.py)."""
-    for i in range(rho.shape[0]):
+    for i in numba.prange(rho.shape[0]):
         if active[i] and kind[i] == FLUID:
             p[i] = pressure(rho[i], prm)
 

@@ -33,7 +33,7 @@ import math
 import numba
 import numpy as np
 
-from .jit import pjit
+from .jit import jit, pjit
 from .neighbours import row_ranges, separation, stencil_row
 from .params import DENSITY_FORMS, PRESSURE_FORMS, VISCOSITY_FORMS
 from .state import FLUID
@@ -77,9 +77,168 @@ def density_summation(pa, g, cell_start, order, cell_of, n_grid, prm):
         rho[i] = cw * acc
 
 
+def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic):
+    """The pair-force kernel compiled for one set of switches, fixed at compile time.
+
+    With the switches constant, LLVM drops the terms that are off and vectorises the loop over a
+    stencil row (packed sqrt and divide): this is what makes the common presets fast. numba caches
+    each variant separately (a closure's constants are part of its cache key).
+    """
+    morris = visc == VISC_MORRIS
+
+    @pjit
+    def kernel(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
+        """See `fluid_forces`. The neighbours' data are first gathered into contiguous arrays in
+        cell order, and the pair body has no data-dependent branch (masks and selects), so the
+        loop over a stencil row vectorises (tests/unit/test_forces.py holds every variant to the
+        generic kernel and to an O(N²) numpy twin)."""
+        x, v, a, rho, drho, p, mass, kind, nnb = pa.x, pa.v, pa.a, pa.rho, pa.drho, pa.p, pa.mass, pa.kind, pa.nnb
+        h = prm.h
+        h2 = h * h
+        eta2 = 0.01 * h2
+        cg = prm.cg
+        cl = prm.cl
+        mu = prm.mu
+        two_mu = 2.0 * prm.mu
+        delta_coef = prm.delta * h * prm.c0
+        # α is quoted in the literature for the smoothing length, half our support radius.
+        hs = 0.5 * h
+        av_coef = prm.av_alpha * prm.c0 * hs
+        eta2_s = 0.01 * hs * hs
+        rep_k = prm.wall_repulsion * prm.c0 * prm.c0 / prm.dx
+        inv_dx = 1.0 / prm.dx
+        lx = g.lx
+        ly = g.ly
+        ilx = 1.0 / lx if lx > 0 else 0.0
+        ily = 1.0 / ly if ly > 0 else 0.0
+        m = n_grid
+        # Neighbour data in cell order (k), contiguous; per-particle factors computed once.
+        xs = np.empty(m)
+        ys = np.empty(m)
+        vxs = np.empty(m)
+        vys = np.empty(m)
+        rhs = np.empty(m)
+        ms = np.empty(m)
+        prs = np.empty(m)  # p/ρ²
+        pps = np.empty(m)  # p
+        irs = np.empty(m)  # 1/ρ
+        vos = np.empty(m)  # m/ρ
+        fls = np.empty(m)  # 1 for fluid, 0 for wall
+        for k in numba.prange(m):
+            j = order[k]
+            xs[k] = x[j, 0]
+            ys[k] = x[j, 1]
+            vxs[k] = v[j, 0]
+            vys[k] = v[j, 1]
+            r = rho[j]
+            ir = 1.0 / r
+            rhs[k] = r
+            ms[k] = mass[j]
+            pps[k] = p[j]
+            prs[k] = p[j] * ir * ir
+            irs[k] = ir
+            vos[k] = mass[j] * ir
+            fls[k] = 1.0 if kind[j] == FLUID else 0.0
+        for k in numba.prange(m):
+            if fls[k] == 0.0:
+                continue
+            i = order[k]
+            c = cell_of[i]
+            cx = c % g.ncx
+            cy = c // g.ncx
+            xi = xs[k]
+            yi = ys[k]
+            vxi = vxs[k]
+            vyi = vys[k]
+            rhoi = rhs[k]
+            irhoi = irs[k]
+            pi_ = pps[k]
+            pi_rho2 = prs[k]
+            ax = 0.0
+            ay = 0.0
+            div = 0.0
+            dif = 0.0
+            cnt = 0.0
+            for dyc in range(-1, 2):
+                ry = stencil_row(g, cy, dyc)
+                if ry < 0:
+                    continue
+                s0, e0, s1, e1 = row_ranges(cell_start, g, ry, cx)
+                # A closed x axis has one range per row (e1 = s1 = 0); a loop over both ranges
+                # would keep LLVM from vectorising the inner loop.
+                for part in range(2 if periodic else 1):
+                    s = s0 if part == 0 else s1
+                    e = e0 if part == 0 else e1
+                    for kk in range(s, e):
+                        dx = xi - xs[kk]
+                        dy = yi - ys[kk]
+                        if periodic:
+                            if g.periodic_x:
+                                dx -= lx * math.floor(dx * ilx + 0.5)
+                            if g.periodic_y:
+                                dy -= ly * math.floor(dy * ily + 0.5)
+                        r2 = dx * dx + dy * dy
+                        # Outside the support, and the particle itself (r = 0), weigh zero.
+                        inside = 1.0 if (r2 < h2 and r2 > 0.0) else 0.0
+                        r2s = r2 if r2 > 0.0 else h2
+                        r = math.sqrt(r2s)
+                        q = h - r
+                        q = q if q > 0.0 else 0.0
+                        gw = inside * cg * q * q / r
+                        gwx = gw * dx
+                        gwy = gw * dy
+                        mj = ms[kk]
+                        fj = fls[kk]
+                        if momentum:
+                            fp = -mj * (pi_rho2 + prs[kk])
+                        else:
+                            fp = -0.5 * mj * (pi_ + pps[kk]) * irhoi * irs[kk]
+                        # Walls are at rest for the artificial viscosity and continuity; their stored
+                        # velocity is the ghost velocity of the viscous term.
+                        vxc = vxi - fj * vxs[kk]
+                        vyc = vyi - fj * vys[kk]
+                        if av:
+                            vdx = vxc * dx + vyc * dy
+                            vdn = vdx if vdx < 0.0 else 0.0
+                            fp += mj * av_coef * vdn / ((r2s + eta2_s) * 0.5 * (rhoi + rhs[kk]))
+                        ax += fp * gwx
+                        ay += fp * gwy
+                        if visc != 0:
+                            vx = vxi - vxs[kk]
+                            vy = vyi - vys[kk]
+                            if morris:
+                                # x_ij · ∇W_ij = gw r²
+                                fv = mj * two_mu * gw * r2 * irhoi * irs[kk] / (r2s + eta2)
+                            else:
+                                fv = -mu * mj * cl * inside * q * irhoi * irs[kk]
+                            ax += fv * vx
+                            ay += fv * vy
+                        if rep:
+                            sr = 1.0 - r * inv_dx
+                            sr = sr if sr > 0.0 else 0.0
+                            frep = (1.0 - fj) * inside * rep_k * sr * sr / r
+                            ax += frep * dx
+                            ay += frep * dy
+                        if continuity:
+                            div += vos[kk] * (vxc * gwx + vyc * gwy)
+                            if diffusion:
+                                dif += fj * vos[kk] * (-2.0 * (rhs[kk] - rhoi) / (r2s + eta2)) * gw * r2
+                        cnt += inside
+            a[i, 0] = ax + gx
+            a[i, 1] = ay + gy
+            nnb[i] = int(cnt)
+            if continuity:
+                drho[i] = rhoi * div + delta_coef * dif
+
+    return kernel
+
+
 @pjit
-def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
-    """Accelerations a (N, 2) (m/s²), density rates drho (N,) and neighbour counts nnb of fluid particles.
+def fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
+    """The same as `fluid_forces` with every switch read at run time: the fallback for combinations
+    without a compiled variant, and the reference the variants are tested against.
+
+    Accelerations a (N, 2) (m/s²), density rates drho (N,) and neighbour counts nnb of fluid particles.
 
     gx, gy (m/s²) is the body force added to a: the report's scheme adds gravity elsewhere and
     passes 0. Coincident particles (r = 0) exert no force on each other (∇W is 0 there).
@@ -147,11 +306,9 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
                     j = order[kk]
                     dx, dy = separation(xi, yi, x[j, 0], x[j, 1], g)
                     r2 = dx * dx + dy * dy
-                    if r2 >= h2 or j == i:
+                    if r2 >= h2 or r2 == 0.0:
                         continue
                     cnt += 1
-                    if r2 == 0.0:
-                        continue
                     r = math.sqrt(r2)
                     q = h - r
                     gw = cg * q * q / r
@@ -205,3 +362,40 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
         nnb[i] = cnt
         if continuity:
             drho[i] = rhoi * div + delta_coef * dif
+
+
+# Compiled variants for the presets, each with its viscous term on and off:
+# (momentum, viscosity form, artificial viscosity, wall contact, continuity, δ-SPH, periodic).
+_WCSPH = make_fluid_forces(True, VISC_MORRIS, True, True, True, True, False)
+_WCSPH_INVISCID = make_fluid_forces(True, 0, True, True, True, True, False)
+_PAPER = make_fluid_forces(False, VISC_MULLER, False, False, False, False, False)
+_PAPER_INVISCID = make_fluid_forces(False, 0, False, False, False, False, False)
+
+
+@jit
+def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
+    """Accelerations a (N, 2) (m/s²), density rates drho (N,) and neighbour counts nnb of fluid particles.
+
+    gx, gy (m/s²) is the body force added to a: the report's scheme adds gravity elsewhere and
+    passes 0. Coincident particles (r = 0) exert no force on each other (∇W is 0 there). Picks the
+    compiled variant that matches the run's switches, or the generic kernel.
+    """
+    visc = prm.viscosity_form if prm.mu > 0.0 else 0
+    momentum = prm.pressure_form == MOMENTUM
+    continuity = prm.density_form == CONTINUITY
+    diffusion = continuity and prm.delta > 0.0
+    av = prm.av_alpha > 0.0
+    rep = prm.wall_repulsion > 0.0
+    periodic = g.periodic_x or g.periodic_y
+    wcsph = momentum and continuity and diffusion and av and rep and not periodic
+    paper = not (momentum or continuity or av or rep or periodic)
+    if wcsph and visc == VISC_MORRIS:
+        _WCSPH(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+    elif wcsph and visc == 0:
+        _WCSPH_INVISCID(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+    elif paper and visc == VISC_MULLER:
+        _PAPER(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+    elif paper and visc == 0:
+        _PAPER_INVISCID(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+    else:
+        fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)

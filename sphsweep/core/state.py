@@ -75,7 +75,8 @@ class Particles:
     kind    (N,)   int8     FLUID (0) or WALL (1)
     active  (N,)   bool     inactive particles (not yet emitted) are outside every loop
     pid     (N,)   int64    stable identity: arrays are reordered by cell for locality, pid is not
-    nnb     (N,)   int32    neighbours within h at the last force evaluation (self excluded)
+    nnb     (N,)   int32    neighbours within h at the last force evaluation (self and particles
+                            at the very same position excluded)
     x_prev  (N, 2) float64  scratch for the report's position scheme (m)
     """
 

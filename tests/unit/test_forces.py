@@ -93,3 +93,27 @@ def test_viscosity_off_costs_nothing_and_changes_nothing_without_motion():
     a0 = parts.a.copy()
     run_evaluate(model, 1.0, parts)
     np.testing.assert_allclose(parts.a, a0, rtol=0, atol=1e-12 * np.abs(a0).max())
+
+
+@pytest.mark.parametrize("name, mu", [("wcsph", 0.25), ("wcsph", 0.0), ("paper", 0.25), ("paper", 0.0)])
+def test_compiled_variants_match_the_generic_kernel(name, mu):
+    """The presets' compiled variants against the generic kernel, in a tank with wall particles
+    and a flow under way (so the wall contact, artificial viscosity and δ terms are all active)."""
+    from sphsweep.core.forces import fluid_forces, fluid_forces_generic
+    from sphsweep.core.solver import Solver
+    from sphsweep.scenes import get_scene
+
+    case = get_scene("dam").build(get_model(name), mu, n_particles=400)
+    s = Solver(case.particles, case.domain, case.params, case.emitters)
+    s.advance_to(float("inf"), max_steps=150)
+    pa, g = s.state.arrays(), s.grid
+    args = (pa, g.spec, g.cell_start, g.order, g.cell_of, g.n_grid, case.params, 0.0, -1.0)
+    fluid_forces_generic(*args)
+    a, d, n = pa.a.copy(), pa.drho.copy(), pa.nnb.copy()
+    fluid_forces(*args)
+    fl = s.state.fluid
+    assert np.abs(a[fl]).max() > 0
+    # The same sums in another association order: 1e-12 of the largest term.
+    np.testing.assert_allclose(pa.a[fl], a[fl], rtol=0, atol=1e-12 * np.abs(a[fl]).max())
+    np.testing.assert_allclose(pa.drho[fl], d[fl], rtol=0, atol=1e-12 * max(np.abs(d[fl]).max(), 1e-300))
+    np.testing.assert_array_equal(pa.nnb[fl], n[fl])
