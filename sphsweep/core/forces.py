@@ -139,9 +139,21 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic):
             irs[k] = ir
             vos[k] = mass[j] * ir
             fls[k] = 1.0 if kind[j] == FLUID else 0.0
-        for k in numba.prange(m):
-            if fls[k] == 0.0:
-                continue
+        # The fluid's positions in cell order, compacted: cells are numbered row by row and the
+        # fluid lies low in a tall tank, so a prange over all of `order` handed one thread the
+        # fluid and the other mostly wall particles to skip (1.5× on 2 threads instead of ~2×).
+        n_fluid = 0
+        for k in range(m):
+            if fls[k] != 0.0:
+                n_fluid += 1
+        fluid_k = np.empty(n_fluid, dtype=np.int64)
+        n_fluid = 0
+        for k in range(m):
+            if fls[k] != 0.0:
+                fluid_k[n_fluid] = k
+                n_fluid += 1
+        for q_ in numba.prange(n_fluid):
+            k = fluid_k[q_]
             i = order[k]
             c = cell_of[i]
             cx = c % g.ncx
