@@ -171,38 +171,15 @@ def separation(xi, yi, xj, yj, g):
 
 
 @jit
-def count_pairs(x, g, cell_start, order, cell_of, n_grid, h):
-    """Number of ordered pairs (i, j ≠ i) within h, the first pass of `pairs_grid`."""
-    h2 = h * h
-    total = 0
-    for k in range(n_grid):
-        i = order[k]
-        c = cell_of[i]
-        cx = c % g.ncx
-        cy = c // g.ncx
-        for dyc in range(-1, 2):
-            ry = stencil_row(g, cy, dyc)
-            if ry < 0:
-                continue
-            s0, e0, s1, e1 = row_ranges(cell_start, g, ry, cx)
-            for part in range(2):
-                s = s0 if part == 0 else s1
-                e = e0 if part == 0 else e1
-                for kk in range(s, e):
-                    j = order[kk]
-                    if j == i:
-                        continue
-                    dx, dy = separation(x[i, 0], x[i, 1], x[j, 0], x[j, 1], g)
-                    if dx * dx + dy * dy < h2:
-                        total += 1
-    return total
+def walk_pairs(x, g, cell_start, order, cell_of, n_grid, h, out):
+    """Count the ordered pairs (i, j ≠ i) within h, writing them into out (M, 2) if it has room.
 
-
-@jit
-def fill_pairs(x, g, cell_start, order, cell_of, n_grid, h, out):
-    """Write the ordered pairs (i, j) within h into out (M, 2), with the same stencil walk."""
+    The same stencil walk as every pair loop of the core; `pairs_grid` calls it twice, first with
+    an empty `out` to count.
+    """
     h2 = h * h
     m = 0
+    write = out.shape[0] > 0
     for k in range(n_grid):
         i = order[k]
         c = cell_of[i]
@@ -222,8 +199,9 @@ def fill_pairs(x, g, cell_start, order, cell_of, n_grid, h, out):
                         continue
                     dx, dy = separation(x[i, 0], x[i, 1], x[j, 0], x[j, 1], g)
                     if dx * dx + dy * dy < h2:
-                        out[m, 0] = i
-                        out[m, 1] = j
+                        if write:
+                            out[m, 0] = i
+                            out[m, 1] = j
                         m += 1
     return m
 
@@ -234,8 +212,8 @@ def pairs_grid(x: np.ndarray, active: np.ndarray, domain: Domain, h: float, marg
     active = np.ascontiguousarray(active, dtype=np.bool_)
     grid = Grid(make_grid(domain, h, margin), x.shape[0]).build(x, active)
     args = (x, grid.spec, grid.cell_start, grid.order, grid.cell_of, grid.n_grid, h)
-    out = np.empty((count_pairs(*args), 2), dtype=np.int64)
-    fill_pairs(*args, out)
+    out = np.empty((walk_pairs(*args, np.empty((0, 2), dtype=np.int64)), 2), dtype=np.int64)
+    walk_pairs(*args, out)
     return out
 
 
