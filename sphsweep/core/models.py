@@ -102,6 +102,10 @@ MODELS: dict[str, Model] = {
         floor_damp=0.05,  # Table 1
         v_max=2.0,  # Table 1
         velocity_damp=0.5,  # Table 1
+        # Müller's explicit viscosity: the paper dam at μ = 2.5 (500 particles, 1 √(L/g)) ran
+        # stable at visc_number 0.1 and blew up at 0.15 (measured); half the edge, twice the
+        # default's step.
+        visc_number=0.0625,
         guard_speed_factor=10.0,  # 10 × V_max
         guard_density=50.0,  # the ideal gas here compresses several-fold under its own weight
         notes={
