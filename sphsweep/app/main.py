@@ -14,7 +14,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from .config import ConfigError, ModelConfig, validate
-from .run import run_case
+from .run import CaseInterrupted, check_interrupted, install_signal_handlers, run_case
 
 log = logging.getLogger("sphsweep")
 
@@ -56,7 +56,15 @@ def preflight(argv: list[str]) -> None:
 def cli() -> None:
     """The console entry point: `python -m sphsweep ...`."""
     preflight(sys.argv[1:])
-    main()
+    install_signal_handlers()
+    try:
+        main()
+        # Under joblib the cases run in workers that finish what they started; say so anyway.
+        check_interrupted()
+    except CaseInterrupted as e:
+        print(f"sphsweep: {e}: the case in progress was left unfinished (only temporary files); "
+              "run the same command again to resume", file=sys.stderr)
+        sys.exit(128 + e.signum)
 
 
 @hydra.main(version_base="1.3", config_path=CONF, config_name="config")
@@ -66,6 +74,7 @@ def main(cfg: DictConfig):
     except (ConfigError, ValueError) as e:
         print(f"sphsweep: error: {e}", file=sys.stderr)
         sys.exit(2)
+    check_interrupted()
     hc = HydraConfig.get()
     out = Path(hc.runtime.output_dir)
     overrides = list(hc.overrides.task)

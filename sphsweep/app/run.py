@@ -60,6 +60,46 @@ def git_revision() -> str:
 FINAL = ("completed", "diverged")
 
 
+class CaseInterrupted(BaseException):
+    """SIGINT or SIGTERM arrived: the case stops at its next output and writes nothing final.
+
+    A BaseException, so neither a case's own failure handling nor Hydra's turns it into a result.
+    """
+
+    def __init__(self, signum: int):
+        super().__init__(f"interrupted by signal {signum}")
+        self.signum = signum
+
+
+_SIGNAL = {"received": None}
+
+
+def install_signal_handlers() -> None:
+    """Turn SIGINT and SIGTERM into a flag that the running case checks at each output.
+
+    Python's own KeyboardInterrupt can fire inside foreign callbacks (logging, Rerun's or netCDF's
+    code), where it is printed and ignored and the sweep goes on as if nothing happened; a flag
+    checked in our observer always stops the case (tests/pipeline/test_reliability.py). A second
+    signal while stopping restores the default behaviour.
+    """
+    import signal
+
+    def handler(signum, frame):
+        if _SIGNAL["received"] is not None:
+            signal.signal(signum, signal.SIG_DFL)
+            signal.raise_signal(signum)
+        _SIGNAL["received"] = signum
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, handler)
+
+
+def check_interrupted() -> None:
+    """Raise CaseInterrupted if a stop signal has arrived."""
+    if _SIGNAL["received"] is not None:
+        raise CaseInterrupted(_SIGNAL["received"])
+
+
 def previous_result(out_dir: Path, config_yaml: str, case_name: str) -> CaseResult | None:
     """The recorded outcome of this case if it already ran to a final status with the same config.
 
@@ -159,6 +199,7 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
         snap_times = [case.end_time * (j + 1) / run.snapshots for j in range(run.snapshots)]
 
         def observe(sv):
+            check_interrupted()
             k = len(times)
             d = sample(sv, case)
             times.append(k * every if sv.t < case.end_time - 1e-12 * case.end_time or
