@@ -12,8 +12,8 @@ from .jit import jit
 from .state import FLUID
 
 # Columns of the emitter table (n_emitters, N_COLUMNS) float64.
-EX, EY, EDX, EDY, ESPEED, EWIDTH, ESTART, ENEXT, EREMAIN, ESPACING = range(10)
-N_COLUMNS = 10
+EX, EY, EDX, EDY, ESPEED, EWIDTH, ESTART, ENEXT, EREMAIN, ESPACING, EENERGY = range(11)
+N_COLUMNS = 11  # EENERGY: mechanical energy brought in so far (J/m), for the energy guard
 
 
 def emitter_table(emitters) -> np.ndarray:
@@ -66,6 +66,9 @@ def emit(pa, table, t, prm):
                 drho[cursor] = 0.0
                 p[cursor] = 0.0
                 active[cursor] = True
+                table[e, EENERGY] += pa.mass[cursor] * (
+                    0.5 * speed * speed
+                    - prm.gx * (x[cursor, 0] - prm.xmin) - prm.gy * (x[cursor, 1] - prm.ymin))
                 table[e, EREMAIN] -= 1
                 activated += 1
             table[e, ENEXT] += dx / speed

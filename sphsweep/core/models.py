@@ -66,6 +66,10 @@ class Model:
     safety: float = 1.0
     guard_speed_factor: float = 1.0  # guard speed = factor × c0 (Tait) or × v_max-or-c (ideal gas)
     guard_density: float = 0.3
+    # Kinetic energy can only come from the potential and kinetic energy present at the start or
+    # brought in by emitters; twice that means energy is being created (a blow-up too slow for the
+    # speed guard: the paper dam at visc_number 0.15 gained 500× at speeds far under the guard).
+    guard_energy: float = 2.0
     reorder_every: int = 20
     notes: dict = field(default_factory=dict, compare=False, hash=False)
 
@@ -180,5 +184,6 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         force_number=model.force_number, safety=model.safety,
         dt_min=1e-9 * math.sqrt(h / max(abs(gy), abs(gx), 1e-30)) if (gx or gy) else 1e-12,
         guard_speed=guard_speed, guard_density=model.guard_density,
+        guard_energy=model.guard_energy,
         guard_margin=0.5 * dx, reorder_every=model.reorder_every,
     )

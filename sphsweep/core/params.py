@@ -22,6 +22,7 @@ STATUS_REASONS = {
     3: "compression (rho - rho0)/rho0 above the threshold",
     4: "fluid particle left the domain",
     5: "time step collapsed below dt_min",
+    6: "kinetic energy above guard_energy x the energy put in (runaway)",
 }
 
 
@@ -78,5 +79,6 @@ class Params(NamedTuple):
     dt_min: float  # an adaptive step below this is a divergence (s)
     guard_speed: float  # a fluid speed above this is a divergence (m/s)
     guard_density: float  # max (ρ − ρ0)/ρ0 above this is a divergence; ≤ 0 disables it
+    guard_energy: float  # kinetic energy above this × the mechanical energy put in is a divergence; ≤ 0 disables it
     guard_margin: float  # how far outside the domain a fluid particle may be before it counts (m)
     reorder_every: int  # steps between reorderings of the arrays by cell

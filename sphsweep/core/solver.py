@@ -9,7 +9,9 @@ status and a reason instead of garbage (codes in params.STATUS_REASONS):
 non-finite values, a speed above guard_speed, a compression (ρ − ρ0)/ρ0 above guard_density (thin
 jets and spray legitimately lose density under the continuity form; runaway compression is the
 sign of a blow-up), a fluid particle
-outside the domain (by more than guard_margin), an adaptive step below dt_min.
+outside the domain (by more than guard_margin), an adaptive step below dt_min, a kinetic energy
+above guard_energy × the mechanical energy present at the start or brought in by emitters (a
+blow-up too slow for the speed guard).
 """
 
 import math
@@ -19,7 +21,7 @@ from typing import Callable, Iterable, Optional
 
 import numpy as np
 
-from .emitters import N_COLUMNS
+from .emitters import EENERGY, N_COLUMNS
 from .integrators import evaluate, leapfrog_step, paper_step, symplectic_euler_step
 from .jit import jit
 from .neighbours import Grid, make_grid
@@ -32,9 +34,27 @@ SYMPLECTIC_EULER = INTEGRATORS["symplectic_euler"]
 
 
 @jit
-def scan(pa, prm):
-    """(vmax, amax, density error max, status code, n active fluid) over the active fluid."""
+def energy(pa, prm):
+    """(kinetic, potential) energy of the active fluid (J/m); potential measured from (xmin, ymin)."""
+    x, v, mass, kind, active = pa.x, pa.v, pa.mass, pa.kind, pa.active
+    ke = 0.0
+    pe = 0.0
+    for i in range(x.shape[0]):
+        if active[i] and kind[i] == FLUID:
+            ke += 0.5 * mass[i] * (v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1])
+            pe -= mass[i] * (prm.gx * (x[i, 0] - prm.xmin) + prm.gy * (x[i, 1] - prm.ymin))
+    return ke, pe
+
+
+@jit
+def scan(pa, prm, budget):
+    """(vmax, amax, density error max, status code, n active fluid) over the active fluid.
+
+    budget (J/m): the mechanical energy put in so far, for the energy guard.
+    """
     x, v, a, rho, kind, active = pa.x, pa.v, pa.a, pa.rho, pa.kind, pa.active
+    mass = pa.mass
+    ke = 0.0
     v2 = 0.0
     a2 = 0.0
     derr = 0.0
@@ -57,6 +77,7 @@ def scan(pa, prm):
                 and np.isfinite(x[i, 0]) and np.isfinite(x[i, 1])):
             bad = 1
             continue
+        ke += 0.5 * mass[i] * s
         v2 = max(v2, s)
         a2 = max(a2, q)
         derr = max(derr, e)
@@ -74,6 +95,8 @@ def scan(pa, prm):
         code = 3
     elif out:
         code = 4
+    elif prm.guard_energy > 0.0 and budget > 0.0 and ke > prm.guard_energy * budget:
+        code = 6
     return vmax, math.sqrt(a2), derr, code, n_fluid
 
 
@@ -112,10 +135,11 @@ def reorder(pa, order, n_grid):
 
 
 @jit
-def advance(pa, g, cs, order, cell_of, prm, table, t, t_end, dt, step, max_steps, n_grid):
+def advance(pa, g, cs, order, cell_of, prm, table, t, t_end, dt, step, max_steps, n_grid, e0):
     """Step from t towards t_end (s), at most max_steps; returns (t, dt, step, status, work, n_grid, vmax, derr).
 
     work counts fluid particle-steps. The last step is shortened to land on t_end exactly.
+    e0 (J/m) is the mechanical energy at the start; emitters add theirs (table column EENERGY).
     """
     status = 0
     work = 0
@@ -141,7 +165,10 @@ def advance(pa, g, cs, order, cell_of, prm, table, t, t_end, dt, step, max_steps
         t = t_end if h_step == remaining else t + h_step
         step += 1
         taken += 1
-        vmax, amax, derr, status, n_fluid = scan(pa, prm)
+        budget = e0
+        for e in range(table.shape[0]):
+            budget += table[e, EENERGY]
+        vmax, amax, derr, status, n_fluid = scan(pa, prm, budget)
         work += n_fluid
         if status != 0:
             break
@@ -205,7 +232,9 @@ class Solver:
         n_grid = evaluate(pa, self.grid.spec, self.grid.cell_start, self.grid.order,
                           self.grid.cell_of, self.prm, gx, gy)
         self.grid.n_grid = n_grid
-        vmax, amax, derr, code, _ = scan(pa, self.prm)
+        ke, pe = energy(pa, self.prm)
+        self.e0 = float(ke + pe)
+        vmax, amax, derr, code, _ = scan(pa, self.prm, self.e0 if self.e0 > 0 else 0.0)
         self.vmax, self.density_error = vmax, derr
         if code != 0:
             self._stop(code)
@@ -229,7 +258,7 @@ class Solver:
         start = time.perf_counter()
         out = advance(self.state.arrays(), self.grid.spec, self.grid.cell_start, self.grid.order,
                       self.grid.cell_of, self.prm, self.emitters, self.t, float(t_end), self.dt,
-                      self.step_count, int(max_steps), self.grid.n_grid)
+                      self.step_count, int(max_steps), self.grid.n_grid, self.e0)
         self.wall_s += time.perf_counter() - start
         t, dt, step, code, work, n_grid, vmax, derr = out
         self.t, self.dt, self.step_count = float(t), float(dt), int(step)

@@ -108,6 +108,19 @@ def test_guard_runaway_with_a_fixed_step_far_too_large():
     assert res.steps < 200, res  # stopped within a few dozen steps of the blow-up, not at the end
 
 
+def test_guard_energy_catches_a_slow_viscous_blow_up():
+    # Müller viscosity past its explicit limit: speeds stay far under the speed guard (10 × V_max)
+    # while kinetic energy grows ×500; at visc_number 0.1 the same case is stable.
+    outcomes = {}
+    for vn in (0.1, 0.15):
+        case, s = make("dam", get_model("paper").with_(visc_number=vn), mu=2.5, n_particles=500,
+                       duration=1.0)
+        outcomes[vn] = s.run(case.end_time, every=case.output_every)
+    assert outcomes[0.1].status == "completed"
+    assert outcomes[0.15].status == "diverged" and "kinetic energy" in outcomes[0.15].reason
+    assert outcomes[0.15].steps < 500
+
+
 def test_guard_leak():
     case, s = make("dam", "wcsph", n_particles=200, duration=1.0)
     i = np.flatnonzero(s.state.fluid)[0]
