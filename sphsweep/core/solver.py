@@ -218,9 +218,10 @@ class Solver:
     @staticmethod
     def _margin(particles: Particles, domain: Domain, h: float) -> float:
         """How far the grid must reach beyond the domain to hold the wall particles (m)."""
-        if particles.n == 0:
+        # Non-finite positions are left to the guards (the first scan stops the run), not the grid.
+        x = particles.x[np.isfinite(particles.x).all(axis=1)]
+        if x.shape[0] == 0:
             return h
-        x = particles.x
         over = max(domain.xmin - x[:, 0].min(), x[:, 0].max() - domain.xmax,
                    domain.ymin - x[:, 1].min(), x[:, 1].max() - domain.ymax, 0.0)
         return float(over) + h
