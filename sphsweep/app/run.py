@@ -202,8 +202,8 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
             check_interrupted()
             k = len(times)
             d = sample(sv, case)
-            times.append(k * every if sv.t < case.end_time - 1e-12 * case.end_time or
-                         abs(sv.t - k * every) < 1e-9 * every else sv.t)
+            # The solver lands exactly on k · every (and on the stop time of a diverged run).
+            times.append(sv.t)
             records.append(d)
             if recording is not None:
                 recording.log(k, sv.t, sv.state, d)

@@ -9,20 +9,20 @@ from .base import Case
 
 @dataclass(frozen=True)
 class Scene:
-    """A registered scene: its builder, its parameters with defaults, and what it needs."""
+    """A registered scene: its builder and its parameters with defaults. What a case needs
+    (emitters, walls, diagnostics) is in the `Case` the builder returns."""
 
     name: str
     build: Callable[..., Case]
     defaults: dict
-    needs_emitters: bool
     summary: str
 
 
 SCENES: dict[str, Scene] = {
-    "dam": Scene("dam", dam.build, dam.DEFAULTS, False, "dam break against the left wall"),
-    "single_stream": Scene("single_stream", streams.build_single, streams.SINGLE_DEFAULTS, True,
+    "dam": Scene("dam", dam.build, dam.DEFAULTS, "dam break against the left wall"),
+    "single_stream": Scene("single_stream", streams.build_single, streams.SINGLE_DEFAULTS,
                            "one stream pouring into a tank"),
-    "multi_stream": Scene("multi_stream", streams.build_multi, streams.MULTI_DEFAULTS, True,
+    "multi_stream": Scene("multi_stream", streams.build_multi, streams.MULTI_DEFAULTS,
                           "three streams at different places and times"),
 }
 

@@ -10,7 +10,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.eos import pressure_np
 from ..core.kernels import get_kernel, lattice_mass
 from ..core.models import Model, params
 from ..core.params import Params
@@ -131,13 +130,9 @@ def tank_case(scene: str, model: Model, mu: float, *, dx: float, width: float, w
     if pool:
         parked = np.tile([[0.5 * width, 0.5 * top]], (pool, 1))
         blocks.append(block(parked, FLUID, model.rho0, m, active=False))
+    # Pressures are left at 0: the solver's first force evaluation derives them from ρ.
     particles = Particles.concatenate(*blocks)
-    pa = particles.p
-    pa[:] = 0.0
     table = emitter_table([dict(e, spacing=dx) for e in emitters]) if emitters else None
-    if fluid_depth is not None and model.density != "summation":
-        fl = particles.kind == FLUID
-        particles.p[fl] = pressure_np(particles.rho[fl], prm)
     all_info = dict(L=model.length_scale, g=model.gravity, dx=dx, h=prm.h, c0=prm.c0,
                     rho0=model.rho0, mu=mu, mass=m, expected_speed=expected_speed, tank_width=width, wall_height=wall_height,
                     time_scale=math.sqrt(model.length_scale / model.gravity),

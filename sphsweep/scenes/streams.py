@@ -10,6 +10,8 @@ Every scene here emits `n_particles` in all; the spacing is that of the same flu
 
 import math
 
+import numpy as np
+
 from ..core.models import Model
 from .base import Case, spacing_for, tank_case
 
@@ -35,8 +37,6 @@ def _build(scene: str, model: Model, mu: float, *, n_particles, spacing, xs, ys,
                      start=s * ts, count=c) for x, y, s, c in zip(xs, ys, starts, counts)]
     drop = max(ys) * L
     expected = math.sqrt((speed * us) ** 2 + 2 * g * drop)
-    import numpy as np
-
     return tank_case(
         scene, model, mu, dx=dx, width=L, wall_height=3 * L, top=3 * L,
         fluid=np.zeros((0, 2)), fluid_depth=None, pool=n_particles, expected_speed=expected,
