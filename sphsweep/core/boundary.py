@@ -18,19 +18,30 @@ crosses (tests/unit/test_solver.py::test_dam_break_no_leak).
 Notes: give the walls ⌈h/dx⌉ layers at the fluid's spacing; a thinner wall lets fast fluid through.
 """
 
+import math
+
 import numba
 
 from .eos import density
 from .jit import jit, pjit
 from .neighbours import row_ranges, separation, stencil_row
+from .params import KERNEL_SHAPES
 from .state import FLUID, WALL
+
+WENDLAND = KERNEL_SHAPES["wendland"]
 
 
 @pjit
-def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm):
-    """Adami's extrapolated pressure, density and ghost velocity for every wall particle."""
+def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
+    """Adami's extrapolated pressure, density and ghost velocity for every wall particle.
+
+    gx, gy (m/s²): the body force now (gravity, eased in or not, or a driving force).
+    """
     x, v, rho, p, kind = pa.x, pa.v, pa.rho, pa.p, pa.kind
-    h2 = prm.h * prm.h
+    h = prm.h
+    h2 = h * h
+    # Shepard weights in the run's kernel shape (the constant cancels).
+    wendland = prm.kernel_shape == WENDLAND
     sign = -1.0 if prm.no_slip else 1.0
     for k in numba.prange(n_grid):
         i = order[k]
@@ -60,10 +71,16 @@ def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm):
                     if kind[j] != FLUID:
                         continue
                     dx, dy = separation(xi, yi, x[j, 0], x[j, 1], g)
-                    q = h2 - (dx * dx + dy * dy)
-                    if q <= 0.0:
+                    r2 = dx * dx + dy * dy
+                    if r2 >= h2:
                         continue
-                    w = q * q * q
+                    if wendland:
+                        r = math.sqrt(r2)
+                        q = h - r
+                        w = q * q * q * q * (h + 4.0 * r)
+                    else:
+                        q = h2 - r2
+                        w = q * q * q
                     sw += w
                     spw += p[j] * w
                     srx += rho[j] * dx * w
@@ -71,7 +88,7 @@ def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm):
                     svx += v[j, 0] * w
                     svy += v[j, 1] * w
         if sw > 0.0:
-            pw = (spw + prm.gx * srx + prm.gy * sry) / sw
+            pw = (spw + gx * srx + gy * sry) / sw
             if prm.clamp_pressure and pw < 0.0:
                 pw = 0.0
             p[i] = pw

@@ -36,6 +36,7 @@ def pressure(rho, prm):
         p = prm.c0 * prm.c0 * prm.rho0 / prm.gamma * (rg - 1.0)
     else:
         p = prm.k_gas * (rho - prm.rho0)
+    p += prm.p_background
     if prm.clamp_pressure and p < 0.0:
         p = 0.0
     return p
@@ -44,6 +45,7 @@ def pressure(rho, prm):
 @jit
 def density(p, prm):
     """The inverse ρ(p) (kg/m³), used for wall particles whose pressure is extrapolated."""
+    p = p - prm.p_background
     if prm.eos == TAIT:
         base = 1.0 + prm.gamma * p / (prm.c0 * prm.c0 * prm.rho0)
         # Beyond −c0²ρ0/γ Tait has no density; such tension is unphysical anyway.
@@ -77,4 +79,5 @@ def pressure_np(rho, prm):
         p = prm.c0**2 * prm.rho0 / prm.gamma * ((rho / prm.rho0) ** prm.gamma - 1.0)
     else:
         p = prm.k_gas * (rho - prm.rho0)
+    p = p + prm.p_background
     return np.maximum(p, 0.0) if prm.clamp_pressure else p

@@ -35,21 +35,24 @@ import numpy as np
 
 from .jit import jit, pjit
 from .neighbours import row_ranges, separation, stencil_row
-from .params import DENSITY_FORMS, PRESSURE_FORMS, VISCOSITY_FORMS
+from .params import DENSITY_FORMS, KERNEL_SHAPES, PRESSURE_FORMS, VISCOSITY_FORMS
 from .state import FLUID
 
 MOMENTUM = PRESSURE_FORMS["momentum"]
 VISC_MULLER = VISCOSITY_FORMS["muller"]
 VISC_MORRIS = VISCOSITY_FORMS["morris"]
 CONTINUITY = DENSITY_FORMS["continuity"]
+WENDLAND = KERNEL_SHAPES["wendland"]
 
 
 @pjit
 def density_summation(pa, g, cell_start, order, cell_of, n_grid, prm):
     """ρ_i = Σ_j m_j W_poly6(r_ij) for every fluid particle in the grid (kg/m³)."""
     x, rho, mass, kind = pa.x, pa.rho, pa.mass, pa.kind
-    h2 = prm.h * prm.h
+    h = prm.h
+    h2 = h * h
     cw = prm.cw
+    wendland = prm.kernel_shape == WENDLAND
     for k in numba.prange(n_grid):
         i = order[k]
         if kind[i] != FLUID:
@@ -71,13 +74,19 @@ def density_summation(pa, g, cell_start, order, cell_of, n_grid, prm):
                 for kk in range(s, e):
                     j = order[kk]
                     dx, dy = separation(xi, yi, x[j, 0], x[j, 1], g)
-                    q = h2 - (dx * dx + dy * dy)
-                    if q > 0.0:
-                        acc += mass[j] * q * q * q
+                    r2 = dx * dx + dy * dy
+                    if r2 < h2:
+                        if wendland:
+                            r = math.sqrt(r2)
+                            q = h - r
+                            acc += mass[j] * q * q * q * q * (h + 4.0 * r)
+                        else:
+                            q = h2 - r2
+                            acc += mass[j] * q * q * q
         rho[i] = cw * acc
 
 
-def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic):
+def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic, wendland):
     """The pair-force kernel compiled for one set of switches, fixed at compile time.
 
     With the switches constant, LLVM drops the terms that are off and vectorises the loop over a
@@ -95,14 +104,15 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic):
         x, v, a, rho, drho, p, mass, kind, nnb = pa.x, pa.v, pa.a, pa.rho, pa.drho, pa.p, pa.mass, pa.kind, pa.nnb
         h = prm.h
         h2 = h * h
-        eta2 = 0.01 * h2
+        # Morris's and δ-SPH's 0.01 h² and δ h c0 are written for the smoothing length, half our
+        # support radius (as the time-step numbers, timestep.py).
+        hs = 0.5 * h
+        eta2 = 0.01 * hs * hs
         cg = prm.cg
         cl = prm.cl
         mu = prm.mu
         two_mu = 2.0 * prm.mu
         delta_coef = prm.delta * h * prm.c0
-        # α is quoted in the literature for the smoothing length, half our support radius.
-        hs = 0.5 * h
         av_coef = prm.av_alpha * prm.c0 * hs
         eta2_s = 0.01 * hs * hs
         rep_k = prm.wall_repulsion * prm.c0 * prm.c0 / prm.dx
@@ -196,7 +206,10 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic):
                         r = math.sqrt(r2s)
                         q = h - r
                         q = q if q > 0.0 else 0.0
-                        gw = inside * cg * q * q / r
+                        if wendland:
+                            gw = inside * cg * q * q * q
+                        else:
+                            gw = inside * cg * q * q / r
                         gwx = gw * dx
                         gwy = gw * dy
                         mj = ms[kk]
@@ -258,7 +271,9 @@ def fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
     x, v, a, rho, drho, p, mass, kind, nnb = pa.x, pa.v, pa.a, pa.rho, pa.drho, pa.p, pa.mass, pa.kind, pa.nnb
     h = prm.h
     h2 = h * h
-    eta2 = 0.01 * h2
+    hs = 0.5 * h
+    eta2 = 0.01 * hs * hs
+    wendland = prm.kernel_shape == WENDLAND
     cg = prm.cg
     cl = prm.cl
     momentum = prm.pressure_form == MOMENTUM
@@ -271,8 +286,6 @@ def fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
     rep = prm.wall_repulsion > 0.0
     rep_k = prm.wall_repulsion * prm.c0 * prm.c0 / prm.dx
     rep_r2 = prm.dx * prm.dx
-    # α is quoted in the literature for the smoothing length, half our support radius.
-    hs = 0.5 * h
     av_coef = prm.av_alpha * prm.c0 * hs
     eta2_s = 0.01 * hs * hs
     # Per-particle factors computed once, so the pair loop multiplies instead of dividing.
@@ -323,7 +336,7 @@ def fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
                     cnt += 1
                     r = math.sqrt(r2)
                     q = h - r
-                    gw = cg * q * q / r
+                    gw = cg * q * q * q if wendland else cg * q * q / r
                     gwx = gw * dx
                     gwy = gw * dy
                     mj = mass[j]
@@ -378,10 +391,12 @@ def fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
 
 # Compiled variants for the presets, each with its viscous term on and off:
 # (momentum, viscosity form, artificial viscosity, wall contact, continuity, δ-SPH, periodic).
-_WCSPH = make_fluid_forces(True, VISC_MORRIS, True, True, True, True, False)
-_WCSPH_INVISCID = make_fluid_forces(True, 0, True, True, True, True, False)
-_PAPER = make_fluid_forces(False, VISC_MULLER, False, False, False, False, False)
-_PAPER_INVISCID = make_fluid_forces(False, 0, False, False, False, False, False)
+_WCSPH = make_fluid_forces(True, VISC_MORRIS, True, True, True, True, False, True)
+_WCSPH_INVISCID = make_fluid_forces(True, 0, True, True, True, True, False, True)
+# Periodic domains (the Taylor–Green and Poiseuille validation scenes).
+_WCSPH_PERIODIC = make_fluid_forces(True, VISC_MORRIS, True, True, True, True, True, True)
+_PAPER = make_fluid_forces(False, VISC_MULLER, False, False, False, False, False, False)
+_PAPER_INVISCID = make_fluid_forces(False, 0, False, False, False, False, False, False)
 
 
 @jit
@@ -399,9 +414,15 @@ def fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
     av = prm.av_alpha > 0.0
     rep = prm.wall_repulsion > 0.0
     periodic = g.periodic_x or g.periodic_y
-    wcsph = momentum and continuity and diffusion and av and rep and not periodic
-    paper = not (momentum or continuity or av or rep or periodic)
-    if wcsph and visc == VISC_MORRIS:
+    wendland = prm.kernel_shape == WENDLAND
+    wcsph = momentum and continuity and diffusion and av and rep and wendland
+    paper = not (momentum or continuity or av or rep or periodic or wendland)
+    if wcsph and periodic:
+        if visc == VISC_MORRIS:
+            _WCSPH_PERIODIC(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+        else:
+            fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+    elif wcsph and visc == VISC_MORRIS:
         _WCSPH(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
     elif wcsph and visc == 0:
         _WCSPH_INVISCID(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)

@@ -12,6 +12,8 @@ leapfrog (kick–drift–kick, velocity Verlet):  V += dt/2 a;  X += dt V;  a = 
 With the continuity form, ρ is integrated beside V (ρ += dt/2 dρ/dt at each kick).
 """
 
+import math
+
 from .boundary import clamp_damp, wall_pressure, wrap_periodic
 from .emitters import emit
 from .eos import update_pressure
@@ -28,15 +30,35 @@ CLAMP_DAMP = BOUNDARIES["clamp_damp"]
 
 
 @jit
-def evaluate(pa, g, cell_start, order, cell_of, prm, gx, gy):
-    """Rebuild the grid and compute ρ (summation form), p, wall states, a and dρ/dt; returns n_grid."""
+def gravity_at(prm, t):
+    """The body force at time t (s), (gx, gy) in m/s²: eased in over prm.ramp_time when set.
+
+    The easing ½(sin((t/t_ramp − ½)π) + 1) starts and ends with zero slope, so a column at rest
+    is loaded without a pressure wave (REFERENCES.md §5, hydrostatic tank).
+    """
+    if prm.ramp_time > 0.0 and t < prm.ramp_time:
+        f = 0.5 * (math.sin((t / prm.ramp_time - 0.5) * math.pi) + 1.0)
+        return f * prm.gx, f * prm.gy
+    return prm.gx, prm.gy
+
+
+@jit
+def evaluate(pa, g, cell_start, order, cell_of, prm, gx, gy, body):
+    """Rebuild the grid and compute ρ (summation form), p, wall states, a and dρ/dt; returns n_grid.
+
+    gx, gy (m/s²): the body force now; it enters the walls' hydrostatic correction always and a
+    only if `body` (the report's scheme moves particles by gravity itself and passes False).
+    """
     n_grid = build_grid(pa.x, pa.active, g, cell_start, order, cell_of)
     if prm.density_form == SUMMATION:
         density_summation(pa, g, cell_start, order, cell_of, n_grid, prm)
     update_pressure(pa.rho, pa.p, pa.kind, pa.active, prm)
     if prm.boundary == WALL_PARTICLES:
-        wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm)
-    fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+        wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+    if body:
+        fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
+    else:
+        fluid_forces(pa, g, cell_start, order, cell_of, n_grid, prm, 0.0, 0.0)
     return n_grid
 
 
@@ -76,7 +98,8 @@ def leapfrog_step(pa, g, cs, order, cell_of, prm, table, t, dt):
     drift(pa, dt, prm)
     if table.shape[0] > 0:
         emit(pa, table, t + dt, prm)
-    n_grid = evaluate(pa, g, cs, order, cell_of, prm, prm.gx, prm.gy)
+    gx, gy = gravity_at(prm, t + dt)
+    n_grid = evaluate(pa, g, cs, order, cell_of, prm, gx, gy, True)
     kick(pa, 0.5 * dt, prm)
     if prm.boundary == CLAMP_DAMP:
         clamp_damp(pa.x, pa.v, pa.kind, pa.active, prm)
@@ -92,7 +115,8 @@ def symplectic_euler_step(pa, g, cs, order, cell_of, prm, table, t, dt):
         clamp_damp(pa.x, pa.v, pa.kind, pa.active, prm)
     if table.shape[0] > 0:
         emit(pa, table, t + dt, prm)
-    return evaluate(pa, g, cs, order, cell_of, prm, prm.gx, prm.gy)
+    gx, gy = gravity_at(prm, t + dt)
+    return evaluate(pa, g, cs, order, cell_of, prm, gx, gy, True)
 
 
 @jit
@@ -106,6 +130,7 @@ def paper_step(pa, g, cs, order, cell_of, prm, table, t, dt):
     x, v, a, xp, kind, active = pa.x, pa.v, pa.a, pa.x_prev, pa.kind, pa.active
     n = x.shape[0]
     half_dt2 = 0.5 * dt * dt
+    gx, gy = gravity_at(prm, t)
     # Emit first: a particle activated after X_prev is saved would take its parked position as
     # X_prev and leave with V = (X − X_prev)/dt of hundreds (tests/unit/test_solver.py).
     if table.shape[0] > 0:
@@ -114,13 +139,13 @@ def paper_step(pa, g, cs, order, cell_of, prm, table, t, dt):
         if active[i] and kind[i] == FLUID:
             xp[i, 0] = x[i, 0]
             xp[i, 1] = x[i, 1]
-            x[i, 0] += dt * v[i, 0] + half_dt2 * prm.gx
-            x[i, 1] += dt * v[i, 1] + half_dt2 * prm.gy
+            x[i, 0] += dt * v[i, 0] + half_dt2 * gx
+            x[i, 1] += dt * v[i, 1] + half_dt2 * gy
     if prm.periodic_x or prm.periodic_y:
         wrap_periodic(x, kind, active, prm)
     if prm.boundary == CLAMP_DAMP:
         clamp_damp(x, v, kind, active, prm)
-    n_grid = evaluate(pa, g, cs, order, cell_of, prm, 0.0, 0.0)
+    n_grid = evaluate(pa, g, cs, order, cell_of, prm, gx, gy, False)
     dt2 = dt * dt
     lx = prm.xmax - prm.xmin
     ly = prm.ymax - prm.ymin
@@ -137,8 +162,8 @@ def paper_step(pa, g, cs, order, cell_of, prm, table, t, dt):
                 ddy -= ly * round(ddy / ly)
             v[i, 0] = ddx / dt
             v[i, 1] = ddy / dt
-            a[i, 0] += prm.gx
-            a[i, 1] += prm.gy
+            a[i, 0] += gx
+            a[i, 1] += gy
     if prm.periodic_x or prm.periodic_y:
         wrap_periodic(x, kind, active, prm)
     if prm.boundary == CLAMP_DAMP:

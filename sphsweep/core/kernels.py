@@ -9,7 +9,10 @@ Each kernel set gives three coefficients that the compiled pair loops take as pl
 `muller2d` holds the 2D constants, cw = 4/(π h⁸), cg = −30/(π h⁵), cl = 40/(π h⁵), with which each
 kernel integrates to 1 over its disk (REFERENCES.md §2; tests/unit/test_kernels.py). `report3d` holds
 the 3D constants that the report uses in 2D, 315/(64π h⁹), −45/(π h⁶), 45/(π h⁶), so that the report
-can be run as printed and compared; they do not normalise in 2D.
+can be run as printed and compared; they do not normalise in 2D. `wendland2d` is Wendland's C2
+kernel, W = cw (h − r)⁴ (h + 4r) with cw = 7/(π h⁷) and ∇W = cg (h − r)³ x_ij with
+cg = −140/(π h⁷), one kernel for density and gradient (`shape` says which forms the coefficients
+belong to); it is the `wcsph` model's, for its better-normalised gradient on a lattice.
 
 Notes: pick h ≈ 2–2.5 particle spacings; below 1.5 the poly6 lattice sum is off by 4 % and more.
 """
@@ -30,6 +33,9 @@ class KernelSet:
     spiky_grad: Callable[[float], float]
     visc_lap: Callable[[float], float]
     reference: str
+    # "muller": W = cw (h² − r²)³, ∇W = cg (h − r)² r̂ (poly6 and spiky);
+    # "wendland": W = cw (h − r)⁴ (h + 4r), ∇W = cg (h − r)³ x_ij (one kernel and its gradient).
+    shape: str = "muller"
 
     def coefficients(self, h: float) -> tuple[float, float, float]:
         """(cw, cg, cl) for support radius h: units m⁻⁸, m⁻⁵, m⁻⁵ in the 2D set."""
@@ -37,21 +43,31 @@ class KernelSet:
 
     # Slow, obvious numpy forms, used by the tests and the brute-force twins.
     def w(self, r, h):
-        """poly6 W(r) for r (any shape, m); zero for r ≥ h."""
+        """The density kernel W(r) (poly6, or Wendland C2) for r (any shape, m); zero for r ≥ h."""
         r = np.asarray(r, dtype=float)
+        if self.shape == "wendland":
+            q = np.clip(h - r, 0, None)
+            return np.where(r < h, self.poly6(h) * q**4 * (h + 4 * r), 0.0)
         return np.where(r < h, self.poly6(h) * np.clip(h * h - r * r, 0, None) ** 3, 0.0)
 
     def grad_w(self, xij, h):
-        """spiky ∇W for separation vectors xij (…, 2), m; zero at r = 0 and for r ≥ h."""
+        """The pressure-force gradient ∇W (spiky, or Wendland C2) for separations xij (…, 2), m;
+        zero at r = 0 and for r ≥ h."""
         xij = np.asarray(xij, dtype=float)
         r = np.linalg.norm(xij, axis=-1)
+        if self.shape == "wendland":
+            mag = np.where((r < h) & (r > 0), self.spiky_grad(h) * np.clip(h - r, 0, None) ** 3, 0.0)
+            return xij * mag[..., None]
         safe = np.where(r > 0, r, 1.0)
         mag = np.where((r < h) & (r > 0), self.spiky_grad(h) * (h - r) ** 2 / safe, 0.0)
         return xij * mag[..., None]
 
     def w_spiky(self, r, h):
-        """The spiky kernel value W = cs (h − r)³ with cs = −cg/3 (its gradient is `grad_w`)."""
+        """The kernel whose gradient `grad_w` is: spiky W = cs (h − r)³ with cs = −cg/3, or, for
+        Wendland, W itself."""
         r = np.asarray(r, dtype=float)
+        if self.shape == "wendland":
+            return self.w(r, h)
         return np.where(r < h, -self.spiky_grad(h) / 3.0 * np.clip(h - r, 0, None) ** 3, 0.0)
 
     def lap_w(self, r, h):
@@ -74,6 +90,19 @@ KERNELS: dict[str, KernelSet] = {
         spiky_grad=lambda h: -45.0 / (math.pi * h**6),
         visc_lap=lambda h: 45.0 / (math.pi * h**6),
         reference="the report's printed constants: Müller et al. 2003's 3D ones, used in 2D",
+    ),
+    # Wendland (1995) C2 in 2D, W = 7/(π h²) (1 − r/h)⁴ (1 + 4r/h), as DualSPHysics and PySPH
+    # use for WCSPH. Its gradient is far better normalised on a lattice than spiky's:
+    # −Σ V x_ij ∂W/∂x = 0.967 (h = 2.5 dx) and 0.997 (3 dx), against spiky's 0.925 and 0.963, and
+    # a hydrostatic column holds its weight with that factor's error in ∇p (the hydrostatic scene).
+    # Müller's viscosity Laplacian stays for the Müller viscosity form.
+    "wendland2d": KernelSet(
+        "wendland2d",
+        poly6=lambda h: 7.0 / (math.pi * h**7),
+        spiky_grad=lambda h: -140.0 / (math.pi * h**7),
+        visc_lap=lambda h: 40.0 / (math.pi * h**5),
+        reference="Wendland 1995 C2, 2D normalisation (Dehnen & Aly 2012, table 1)",
+        shape="wendland",
     ),
 }
 

@@ -24,8 +24,8 @@ import math
 from dataclasses import dataclass, field, replace
 
 from .kernels import get_kernel
-from .params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, PRESSURE_FORMS, TIMESTEPS,
-                     VISCOSITY_FORMS, Params, code)
+from .params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, KERNEL_SHAPES, PRESSURE_FORMS,
+                     TIMESTEPS, VISCOSITY_FORMS, Params, code)
 from .state import Domain
 
 
@@ -34,7 +34,9 @@ class Model:
     """A named preset. Lengths in the model's unit (m for wcsph), times in s, densities kg/m³."""
 
     name: str
-    kernel: str = "muller2d"
+    # Wendland C2: its gradient and Morris Laplacian are better normalised on a lattice than
+    # Müller's spiky at the same h (kernels.py); `paper` keeps Müller's.
+    kernel: str = "wendland2d"
     eos: str = "tait"
     density: str = "continuity"
     pressure: str = "momentum"
@@ -50,6 +52,10 @@ class Model:
     c0_factor: float = 10.0  # Tait c0 = c0_factor × the scene's largest expected speed
     gamma: float = 7.0
     clamp_pressure: bool = True  # against tensile clumping at fronts and free surfaces
+    # Added to the EOS, in units of ρ0 × (the scene's expected speed)²: a flow without a free
+    # surface (taylor_green) keeps p > 0 with it, against the tensile instability that negative
+    # pressure causes (Morris et al. 1997; Adami et al. 2013). With a free surface it must be 0.
+    background_pressure: float = 0.0
     wall_repulsion: float = 0.05  # K / c0² of the wall contact force (forces.py)
     av_alpha: float = 0.02  # Monaghan 1992 artificial viscosity, against impact splashes
     delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
@@ -142,10 +148,11 @@ def sound_speed_for(model: Model, expected_speed: float) -> float:
 
 def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed: float,
            c0: float | None = None, gravity: tuple[float, float] | None = None,
-           dt: float | None = None) -> Params:
+           dt: float | None = None, ramp_time: float = 0.0) -> Params:
     """The `Params` of `model` for spacing dx (m), dynamic viscosity mu (Pa·s) and a domain.
 
-    expected_speed (m/s) sets Tait's c0 (unless c0 is given) and the guards.
+    expected_speed (m/s) sets Tait's c0 (unless c0 is given) and the guards; gravity (m/s²) is any
+    body force, (0, −g) by default; ramp_time (s) eases it in from 0 (the hydrostatic scene).
     """
     if not dx > 0:
         raise ValueError(f"spacing: must be > 0, got {dx}")
@@ -162,9 +169,11 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         guard_speed = model.guard_speed_factor * max(model.v_max, c, expected_speed)
     first_dt = dt if dt is not None else (model.dt if model.dt > 0 else 0.1 * h / (c + expected_speed))
     return Params(
-        h=h, dx=dx, cw=cw, cg=cg, cl=cl, rho0=model.rho0, gx=gx, gy=gy,
+        h=h, dx=dx, cw=cw, cg=cg, cl=cl, kernel_shape=KERNEL_SHAPES[kernel.shape], rho0=model.rho0, gx=gx, gy=gy,
+        ramp_time=float(ramp_time),
         eos=code(EOS, "eos", model.eos), k_gas=model.gas_k, c0=c, gamma=model.gamma,
         clamp_pressure=model.clamp_pressure,
+        p_background=model.background_pressure * model.rho0 * expected_speed**2,
         pressure_form=code(PRESSURE_FORMS, "pressure", model.pressure),
         viscosity_form=code(VISCOSITY_FORMS, "viscosity_form", model.viscosity) if mu > 0 else 0,
         mu=float(mu),

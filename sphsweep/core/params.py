@@ -7,6 +7,8 @@ the registries (`EOS`, `PRESSURE_FORMS`, ...); the compiled loops see the codes.
 from typing import NamedTuple
 
 EOS = {"ideal_gas": 0, "tait": 1}
+# The kernels' shapes (kernels.py): Müller's poly6/spiky, or Wendland's C2 for W and ∇W alike.
+KERNEL_SHAPES = {"muller": 0, "wendland": 1}
 PRESSURE_FORMS = {"muller": 0, "momentum": 1}
 VISCOSITY_FORMS = {"none": 0, "muller": 1, "morris": 2}
 DENSITY_FORMS = {"summation": 0, "continuity": 1}
@@ -42,14 +44,17 @@ class Params(NamedTuple):
     cw: float  # poly6 coefficient (see kernels.py)
     cg: float  # spiky gradient coefficient
     cl: float  # viscosity Laplacian coefficient
+    kernel_shape: int  # KERNEL_SHAPES code: which shapes cw and cg belong to
     rho0: float  # rest density (kg/m³)
     gx: float  # gravity (m/s²)
     gy: float
+    ramp_time: float  # gravity eased in over this time (s): g · ½(sin((t/ramp − ½)π) + 1); 0: at once
     eos: int  # EOS code
     k_gas: float  # ideal-gas constant k in p = k(ρ − ρ0) (Pa·m³/kg)
     c0: float  # Tait sound speed (m/s)
     gamma: float  # Tait exponent
     clamp_pressure: bool  # p ≥ 0
+    p_background: float  # background pressure added to the EOS (Pa); closed flows only
     pressure_form: int
     viscosity_form: int
     mu: float  # dynamic viscosity (Pa·s); 0 skips the viscous term

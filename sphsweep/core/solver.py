@@ -22,7 +22,7 @@ from typing import Callable, Iterable, Optional
 import numpy as np
 
 from .emitters import EENERGY, N_COLUMNS
-from .integrators import evaluate, leapfrog_step, paper_step, symplectic_euler_step
+from .integrators import evaluate, gravity_at, leapfrog_step, paper_step, symplectic_euler_step
 from .jit import jit
 from .neighbours import Grid, make_grid
 from .params import INTEGRATORS, STATUS_REASONS, Params
@@ -213,7 +213,12 @@ class Solver:
         self.vmax = 0.0
         self.density_error = 0.0
         self.dt = params.dt
+        start = time.perf_counter()
         self._prime()
+        # Compile (or load from the cache) the stepping loop now, with no step taken, so that
+        # wall_s counts stepping only and compile_s the rest (the work-precision benchmark).
+        self._advance_call(self.t, 0)
+        self.compile_s = time.perf_counter() - start
 
     @staticmethod
     def _margin(particles: Particles, domain: Domain, h: float) -> float:
@@ -229,9 +234,9 @@ class Solver:
     def _prime(self) -> None:
         """Evaluate forces at t = 0, so the first step and the first output see a consistent state."""
         pa = self.state.arrays()
-        gx, gy = (self.prm.gx, self.prm.gy)
+        gx, gy = gravity_at(self.prm, 0.0)
         n_grid = evaluate(pa, self.grid.spec, self.grid.cell_start, self.grid.order,
-                          self.grid.cell_of, self.prm, gx, gy)
+                          self.grid.cell_of, self.prm, gx, gy, True)
         self.grid.n_grid = n_grid
         ke, pe = energy(pa, self.prm)
         self.e0 = float(ke + pe)
@@ -252,14 +257,17 @@ class Solver:
         """True once the run has diverged."""
         return self.status == "diverged"
 
+    def _advance_call(self, t_end: float, max_steps: int):
+        return advance(self.state.arrays(), self.grid.spec, self.grid.cell_start, self.grid.order,
+                       self.grid.cell_of, self.prm, self.emitters, self.t, t_end, self.dt,
+                       self.step_count, max_steps, self.grid.n_grid, self.e0)
+
     def advance_to(self, t_end: float, max_steps: int = 2**62) -> None:
         """Step until t_end (s) or max_steps or divergence."""
         if self.finished or self.t >= t_end:
             return
         start = time.perf_counter()
-        out = advance(self.state.arrays(), self.grid.spec, self.grid.cell_start, self.grid.order,
-                      self.grid.cell_of, self.prm, self.emitters, self.t, float(t_end), self.dt,
-                      self.step_count, int(max_steps), self.grid.n_grid, self.e0)
+        out = self._advance_call(float(t_end), int(max_steps))
         self.wall_s += time.perf_counter() - start
         t, dt, step, code, work, n_grid, vmax, derr = out
         self.t, self.dt, self.step_count = float(t), float(dt), int(step)

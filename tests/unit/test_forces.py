@@ -26,7 +26,7 @@ def jittered_box(seed=0, n=20):
 def run_evaluate(model, mu, parts):
     prm = params(model, dx=DX, mu=mu, domain=DOM, expected_speed=2.0, gravity=(0.0, 0.0))
     grid = Grid(make_grid(DOM, prm.h, 0.0), parts.n)
-    evaluate(parts.arrays(), grid.spec, grid.cell_start, grid.order, grid.cell_of, prm, 0.0, 0.0)
+    evaluate(parts.arrays(), grid.spec, grid.cell_start, grid.order, grid.cell_of, prm, 0.0, 0.0, True)
     return prm
 
 
@@ -49,7 +49,7 @@ def brute_forces(parts, prm, model):
     vij = v[:, None, :] - v[None, :, :]
     if prm.mu > 0:
         if model.viscosity == "morris":
-            fv = m[None, :] * 2 * prm.mu * (d * grad).sum(-1) / (rho[:, None] * rho[None, :] * (r**2 + 0.01 * prm.h**2))
+            fv = m[None, :] * 2 * prm.mu * (d * grad).sum(-1) / (rho[:, None] * rho[None, :] * (r**2 + 0.01 * (prm.h / 2)**2))
         else:
             fv = -prm.mu * m[None, :] * k.lap_w(r, prm.h) / (rho[:, None] * rho[None, :])
         a += (fv[..., None] * vij * mask[..., None]).sum(1)
@@ -95,15 +95,18 @@ def test_viscosity_off_costs_nothing_and_changes_nothing_without_motion():
     np.testing.assert_allclose(parts.a, a0, rtol=0, atol=1e-12 * np.abs(a0).max())
 
 
-@pytest.mark.parametrize("name, mu", [("wcsph", 0.25), ("wcsph", 0.0), ("paper", 0.25), ("paper", 0.0)])
-def test_compiled_variants_match_the_generic_kernel(name, mu):
+@pytest.mark.parametrize("name, mu, scene", [("wcsph", 0.25, "dam"), ("wcsph", 0.0, "dam"),
+                                             ("paper", 0.25, "dam"), ("paper", 0.0, "dam"),
+                                             ("wcsph", 300.0, "poiseuille")])
+def test_compiled_variants_match_the_generic_kernel(name, mu, scene):
     """The presets' compiled variants against the generic kernel, in a tank with wall particles
-    and a flow under way (so the wall contact, artificial viscosity and δ terms are all active)."""
+    and a flow under way (so the wall contact, artificial viscosity and δ terms are all active),
+    and in the periodic channel (the periodic variant's minimum image and split rows)."""
     from sphsweep.core.forces import fluid_forces, fluid_forces_generic
     from sphsweep.core.solver import Solver
     from sphsweep.scenes import get_scene
 
-    case = get_scene("dam").build(get_model(name), mu, n_particles=400)
+    case = get_scene(scene).build(get_model(name), mu, n_particles=400)
     s = Solver(case.particles, case.domain, case.params, case.emitters)
     s.advance_to(float("inf"), max_steps=150)
     pa, g = s.state.arrays(), s.grid

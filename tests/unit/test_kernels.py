@@ -88,3 +88,32 @@ def test_lattice_mass_gives_rest_density_on_the_lattice():
 def test_unknown_kernel_names_the_choices():
     with pytest.raises(ValueError, match=r"kernel: unknown value 'cubic'.*muller2d"):
         get_kernel("cubic")
+
+
+W = get_kernel("wendland2d")
+
+
+def test_wendland_integrates_to_one_and_its_gradient_matches_finite_differences():
+    assert radial_integral(lambda r: W.w(r, H), H) == pytest.approx(1.0, abs=1e-6)
+    rng = np.random.default_rng(2)
+    pts = rng.uniform(-H, H, size=(200, 2))
+    rr = np.linalg.norm(pts, axis=1)
+    pts = pts[(rr < 0.95 * H) & (rr > 0.05 * H)]
+    eps = 1e-6
+    fd = np.stack([(W.w(np.linalg.norm(pts + eps * e, axis=1), H)
+                    - W.w(np.linalg.norm(pts - eps * e, axis=1), H)) / (2 * eps) for e in np.eye(2)], 1)
+    np.testing.assert_allclose(W.grad_w(pts, H), fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
+
+
+@pytest.mark.parametrize("name, ratio, expected", [("muller2d", 2.5, 0.9248), ("wendland2d", 2.5, 0.9665),
+                                                   ("wendland2d", 3.0, 0.9974)])
+def test_lattice_gradient_normalisation(name, ratio, expected):
+    # −Σ V_j x_ij ∂W/∂x on a square lattice: the factor by which a discrete pressure gradient falls
+    # short (1 in the continuum). It is why wcsph takes Wendland's kernel: at h = 2.5 dx spiky's
+    # 0.925 makes a hydrostatic column's pressure 5–8 % too steep (scenes/hydrostatic.py).
+    k = get_kernel(name)
+    dx = 0.01
+    n = int(ratio) + 2
+    g = np.stack(np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1)), -1).reshape(-1, 2) * dx
+    m = -(dx * dx * (-g[:, 0]) * k.grad_w(-g, ratio * dx)[:, 0]).sum()
+    assert m == pytest.approx(expected, abs=1e-4)
