@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT ?= outputs/fig1
 
-.PHONY: venv test validate fig1 bench-speed clean
+.PHONY: venv test validate accuracy fig1 stress bench bench-speed clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -23,13 +23,29 @@ test: $(STAMP)
 validate: $(STAMP)
 	$(PY) -m pytest -m validation
 
+## accuracy: resolution ladders of the validation scenes, both models (README "Accuracy")
+accuracy: $(STAMP)
+	$(PY) -m sphsweep.bench.accuracy --out outputs/accuracy
+
 ## fig1: the report's Fig. 1 sweep (3 scenes x 2 viscosities) on the embedded defaults
 fig1: $(STAMP)
 	$(PY) -m sphsweep +experiment=fig1 hydra.sweep.dir=$(OUT)
+
+## stress: stability maps, both models (3 scenes x time step x stiffness x viscosity x resolution), 2 cases at a time
+stress: $(STAMP)
+	$(PY) -m sphsweep +experiment=stability hydra.sweep.dir=outputs/stress/wcsph \
+		hydra/launcher=joblib hydra.launcher.n_jobs=2
+	$(PY) -m sphsweep +experiment=stability model=paper model.c0_factor=10 \
+		model.gas_k=0.00125,0.005,0.02 viscosity=0,1,10 model.safety=1,2,4 scenario.duration=0.25 \
+		hydra.sweep.dir=outputs/stress/paper hydra/launcher=joblib hydra.launcher.n_jobs=2
+
+## bench: run time against error (README "Work-precision"): sweep, scaling run, naive yardstick
+bench: $(STAMP)
+	$(PY) -m sphsweep.bench.work_precision --out outputs/bench
 
 ## bench-speed: the speed benchmark (prints and stores JSON lines)
 bench-speed: $(STAMP)
 	$(PY) -m sphsweep.bench.speed --out outputs/bench/speed.jsonl
 
 clean:
-	rm -rf $(VENV) outputs/fig1 outputs/bench
+	rm -rf $(VENV) outputs/fig1 outputs/bench outputs/accuracy outputs/stress

@@ -1,5 +1,6 @@
 # sphsweep: one case = one scenario × one model × one viscosity (× any key you sweep).
-# Pick a scenario with +scenario=dam|single_stream|multi_stream (it is not in the defaults list,
+# Pick a scenario with +scenario=dam|single_stream|multi_stream, or a validation scene
+# +scenario=martin_moyce|hydrostatic|taylor_green|poiseuille (it is not in the defaults list,
 # so `+scenario=...` works as written), or run a named sweep with +experiment=fig1.
 defaults:
   - model: wcsph
@@ -23,8 +24,14 @@ scenario:
   nozzle_width: null
   speed: null
   start: null
+  tank_length: null
+  depth: null
+  ramp: null
+  reynolds: null
 
-viscosity: 0.25      # dynamic viscosity mu: Pa s for wcsph, the report's units for paper
+viscosity: null      # dynamic viscosity mu: Pa s for wcsph, the report's units for paper; null: the
+                     # scene's own (0.25 for the Fig. 1 scenes, water for martin_moyce, from
+                     # scenario.reynolds for taylor_green and poiseuille)
 recording: true      # write particles.rrd (Rerun)
 record_every: 1      # log every k-th output frame to the recording
 snapshots: 4         # particle snapshots kept in diagnostics.nc, evenly over the run

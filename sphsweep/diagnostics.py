@@ -30,6 +30,44 @@ VARIABLES = {
     "column_h_over_2a": ("column height at the back wall over the initial height, H/(2a)", "1"),
     "t_nondim": ("Martin & Moyce time T = t sqrt(2 g / a)", "1"),
     "pool_height": ("height of the highest fluid particle within the pool (below the nozzles)", "m"),
+    # Validation scenes' error measures (scenes/<name>.py defines each); a third entry names the
+    # dimension of an array-valued one (its coordinate is in Case.coords).
+    "front_error": ("relative error of Z/a against Martin & Moyce (1952) at this T", "1"),
+    "hydrostatic_error_max": ("max over probes of |p - rho0 g (H - y)| / (rho0 g H)", "1"),
+    "hydrostatic_error_mean": ("mean over probes of |p - rho0 g (H - y)| / (rho0 g H)", "1"),
+    "pressure_probe": ("SPH-interpolated pressure at the probe", "Pa", "probe_depth"),
+    "pressure_exact": ("hydrostatic pressure rho0 g(t) (H - y) at the probe", "Pa", "probe_depth"),
+    "ke_ratio_error": ("relative error of KE/KE(0) against exp(2bt)", "1"),
+    "umax_error": ("relative error of max|u| against U exp(bt)", "1"),
+    "velocity_l1_error": ("mean |u - u_exact| over the mean |u_exact|", "1"),
+    "umax": ("maximum fluid speed (Taylor-Green)", "m s-1"),
+    "velocity_profile": ("SPH-interpolated x velocity, averaged along x", "m s-1", "profile_y"),
+    "velocity_profile_exact": ("start-up series solution u(y, t)", "m s-1", "profile_y"),
+    "profile_error": ("max over heights of |u - u_exact| / u_max", "1"),
+}
+
+# Scalar summaries a validation scene writes as attributes of its diagnostics.nc (and the sweep
+# gathers as variables). `error` is each scene's headline measure, named by `error_name`.
+SUMMARIES = {
+    "error": "the scene's headline error (see error_name)",
+    "front_error_mean": "mean |relative error| of Z/a at the data points with T <= 3",
+    "front_error_max": "max |relative error| of Z/a at the data points with T <= 3",
+    "front_error_mean_all": "mean |relative error| of Z/a over every data point the tank allows",
+    "front_error_max_all": "max |relative error| of Z/a over every data point the tank allows",
+    "hydrostatic_error_max": "max over probes of the error of the pressure averaged over the last quarter, over rho0 g H",
+    "hydrostatic_error_mean": "mean over probes of the error of the pressure averaged over the last quarter, over rho0 g H",
+    "hydrostatic_error_instant_max": "largest instantaneous probe error in the last quarter, over rho0 g H",
+    "hydrostatic_ringing": "largest standard deviation of a probe's pressure in the last quarter, over rho0 g H",
+    "ke_decay_rate": "least-squares decay rate of the kinetic energy (U/L)",
+    "ke_decay_rate_exact": "16 pi^2 / Re (U/L)",
+    "ke_decay_rate_error": "|ke_decay_rate / exact - 1|",
+    "umax_decay_rate": "least-squares decay rate of max|u| (U/L)",
+    "umax_decay_rate_exact": "8 pi^2 / Re (U/L)",
+    "umax_decay_rate_error": "|umax_decay_rate / exact - 1|",
+    "velocity_l1_error_max": "largest L1 velocity error over the run",
+    "profile_error_steady": "L-infinity profile error over u_max at the end (steady)",
+    "profile_error_startup": "largest L-infinity profile error at t = 0.02, 0.05, 0.1, 0.2 L^2/nu",
+    "u_centre_ratio": "centre-line speed at the end over u_max",
 }
 
 SCENE_VARIABLES = {
@@ -37,6 +75,36 @@ SCENE_VARIABLES = {
     "column_height": ("column_height", "column_h_over_2a"),
     "pool_height": ("pool_height",),
 }
+
+
+def sph_interpolate(st: Particles, points: np.ndarray, values: np.ndarray, h: float,
+                    domain=None) -> np.ndarray:
+    """Shepard-normalised SPH interpolation of a particle field at probe points.
+
+        f(x) = Σ_j V_j f_j W(x − x_j) / Σ_j V_j W(x − x_j),   V_j = m_j / ρ_j,  W = poly6
+
+    over the active fluid and the wall particles (whose pressure and ghost velocity are Adami's
+    extrapolations, made to be interpolated through). points (P, 2) m; values (N,) or (N, k);
+    returns (P,) or (P, k), NaN where no particle lies within h. Minimum image on periodic axes
+    of `domain`. The normalisation makes the kernel constant irrelevant and keeps a linear field
+    exact to first order near a free surface (REFERENCES.md §5: probes, not raw particle values).
+    """
+    use = st.active
+    x = st.x[use]
+    vol = st.mass[use] / st.rho[use]
+    f = np.asarray(values)[use]
+    d = points[:, None, :] - x[None, :, :]
+    if domain is not None:
+        if domain.periodic_x:
+            d[..., 0] -= domain.lx * np.round(d[..., 0] / domain.lx)
+        if domain.periodic_y:
+            d[..., 1] -= domain.ly * np.round(d[..., 1] / domain.ly)
+    q = np.clip(h * h - (d * d).sum(-1), 0.0, None) ** 3 * vol[None, :]
+    norm = q.sum(1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if f.ndim == 1:
+            return np.where(norm > 0, (q @ f) / norm, np.nan)
+        return np.where(norm[:, None] > 0, (q @ f) / norm[:, None], np.nan)
 
 
 def kinetic_energy(st: Particles) -> float:
@@ -98,4 +166,6 @@ def sample(solver, case) -> dict:
         out.update(column_height=hc, column_h_over_2a=hc / case.info["column_height"])
     if "pool_height" in case.diagnostics:
         out.update(pool_height=float(st.x[f, 1].max() + 0.5 * dx) if rho.size else 0.0)
+    if case.measure is not None:
+        out.update(case.measure(solver, case))
     return out

@@ -1,5 +1,7 @@
 """`python -m sphsweep.gather DIR`: gather a sweep folder into DIR/sweep.nc, draw its figures, and
-print the per-case summary. Exits 1 when any case failed or diverged."""
+print the per-case summary. Exits 1 when any case failed or diverged, except that in a sweep whose
+cases were run with `expect_divergence: true` (+experiment=stability) a diverged case is a result:
+there it exits 1 only for a failed case, and also writes the stability map (sphsweep/stability.py)."""
 
 import argparse
 import math
@@ -7,7 +9,7 @@ import sys
 from pathlib import Path
 
 
-def summary_table(sweep) -> tuple[str, list[str]]:
+def summary_table(sweep) -> tuple[str, list[tuple[str, str]]]:
     dims = list(sweep["status"].dims)
     st = sweep["status"].stack(case=dims)
     rows, bad = [], []
@@ -25,11 +27,12 @@ def summary_table(sweep) -> tuple[str, list[str]]:
         rows.append(f"{label[:48]:48s} {status:10s} {float(case['end_time_reached']):12.4g} "
                     f"{int(case['total_steps']):8d} {float(case['total_wall_time']):9.2f} {ke_last:15.4g}")
         if status != "completed":
-            bad.append(f"{label}: {status} ({case['reason'].values})")
+            bad.append((status, f"{label}: {status} ({case['reason'].values})"))
     return "\n".join([header] + rows), bad
 
 
-def gather_and_report(sweep_dir: Path) -> int:
+def gather_and_report(sweep_dir: Path, expect_divergence: bool | None = None) -> int:
+    """Gather, draw, print; the exit code. expect_divergence None: read it from the cases' configs."""
     from .app import plots
     from .io.dataset import gather
 
@@ -46,6 +49,7 @@ def gather_and_report(sweep_dir: Path) -> int:
     figures = [plots.snapshots_grid(sweep, sweep_dir / "fig1_snapshots.png"),
                plots.kinetic_energy(sweep, sweep_dir / "kinetic_energy.png"),
                plots.dam_front(sweep, sweep_dir / "dam_front.png")]
+    figures += plots.validation_figures(sweep, sweep_dir)
     table, bad = summary_table(sweep)
     print(table)
     print(f"\nsweep: {sweep_dir / 'sweep.nc'}")
@@ -53,9 +57,22 @@ def gather_and_report(sweep_dir: Path) -> int:
         if f is not None:
             print(f"figure: {f}")
     print(f"recordings: {sweep_dir}/**/particles.rrd  (open one with: rerun <file>)")
+    if expect_divergence is None:
+        from .stability import expects_divergence
+
+        expect_divergence = expects_divergence(sweep_dir)
+    if expect_divergence:
+        from .stability import write_map
+
+        for f in write_map(sweep_dir, sweep):
+            print(f"stability map: {f}")
+        diverged = [b for st, b in bad if st == "diverged"]
+        if diverged:
+            print(f"\n{len(diverged)} case(s) diverged (results of this sweep: expect_divergence=true)")
+        bad = [(st, b) for st, b in bad if st != "diverged"]
     if bad:
         print(f"\n{len(bad)} case(s) did not complete:", file=sys.stderr)
-        for b in bad:
+        for _, b in bad:
             print("  " + b, file=sys.stderr)
         return 1
     return 0

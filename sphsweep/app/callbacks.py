@@ -17,7 +17,9 @@ class GatherOnMultirunEnd(Callback):
         from ..gather import gather_and_report
 
         sweep_dir = Path(config.hydra.sweep.dir)
-        code = gather_and_report(sweep_dir)
+        # expect_divergence (set by +experiment=stability): diverged cases are results, not errors.
+        code = gather_and_report(sweep_dir, expect_divergence=bool(config.get("expect_divergence", False)))
         if code:
-            # Hydra exits 0 when every job returned; a sweep with failed cases must not.
+            # Hydra exits 0 when every job returned; a sweep with failed (or, unless divergence is
+            # expected, diverged) cases must not.
             raise SystemExit(code)

@@ -86,6 +86,7 @@ class ModelConfig:
     c0_factor: Optional[float] = None
     gamma: Optional[float] = None
     clamp_pressure: Optional[bool] = None
+    background_pressure: Optional[float] = None
     av_alpha: Optional[float] = None
     delta: Optional[float] = None
     no_slip: Optional[bool] = None
@@ -116,7 +117,7 @@ class ModelConfig:
             positive(f"model.{k}", getattr(self, k), allow_none=True)
         if self.h_over_dx is not None and not 1.0 <= self.h_over_dx <= 5.0:
             raise ConfigError("model.h_over_dx", self.h_over_dx, "1 to 5 spacings")
-        for k in ("av_alpha", "delta", "wall_damp", "floor_damp", "v_max", "velocity_damp",
+        for k in ("av_alpha", "background_pressure", "delta", "wall_damp", "floor_damp", "v_max", "velocity_damp",
                   "guard_density"):
             at_least(f"model.{k}", getattr(self, k), 0.0, allow_none=True)
         at_least("model.reorder_every", self.reorder_every, 0, allow_none=True)
@@ -204,8 +205,76 @@ def check_nozzles(xs, ys, width):
             raise ConfigError("scenario.nozzle_y", y, "inside the tank: 0.05 to 2.9 (units of L)")
 
 
+@dataclass
+class MartinMoyceConfig:
+    name: str = "martin_moyce"
+    n_particles: int = 2000
+    spacing: Optional[float] = None
+    column_width: float = 0.05715  # a / L (2.25 in for wcsph)
+    tank_length: float = 6.0  # / a
+    duration: float = 4.4  # in T = t sqrt(2g/a)
+    output_every: float = 0.05  # in T
+
+    def check(self):
+        positive("scenario.column_width", self.column_width)
+        if not (isinstance(self.tank_length, (int, float)) and 2.0 <= self.tank_length <= 50.0):
+            raise ConfigError("scenario.tank_length", self.tank_length, "2 to 50 column widths")
+
+
+@dataclass
+class HydrostaticConfig:
+    name: str = "hydrostatic"
+    n_particles: int = 400
+    spacing: Optional[float] = None
+    depth: float = 0.5  # / L
+    tank_width: float = 0.5  # / L
+    ramp: float = 1.0  # gravity eased in over this, in sqrt(L/g)
+    duration: float = 4.0
+    output_every: float = 0.05
+
+    def check(self):
+        positive("scenario.depth", self.depth)
+        positive("scenario.tank_width", self.tank_width)
+        at_least("scenario.ramp", self.ramp, 0.0)
+        if not self.ramp < self.duration:
+            raise ConfigError("scenario.ramp", self.ramp,
+                              f"less than scenario.duration={self.duration} (the water must settle after it)")
+
+
+@dataclass
+class TaylorGreenConfig:
+    name: str = "taylor_green"
+    n_particles: int = 2500
+    spacing: Optional[float] = None
+    reynolds: float = 100.0  # U L / nu, used when viscosity is not given
+    speed: float = 0.1  # U in sqrt(gL)
+    duration: float = 1.0  # in L/U
+    output_every: float = 0.02
+
+    def check(self):
+        positive("scenario.reynolds", self.reynolds)
+        positive("scenario.speed", self.speed)
+
+
+@dataclass
+class PoiseuilleConfig:
+    name: str = "poiseuille"
+    n_particles: int = 400
+    spacing: Optional[float] = None
+    reynolds: float = 1.0  # u_max L / nu, used when viscosity is not given
+    speed: float = 0.1  # u_max in sqrt(gL)
+    duration: float = 1.0  # in L^2/nu
+    output_every: float = 0.01
+
+    def check(self):
+        positive("scenario.reynolds", self.reynolds)
+        positive("scenario.speed", self.speed)
+
+
 SCENE_SCHEMAS = {"dam": DamConfig, "single_stream": SingleStreamConfig,
-                 "multi_stream": MultiStreamConfig}
+                 "multi_stream": MultiStreamConfig, "martin_moyce": MartinMoyceConfig,
+                 "hydrostatic": HydrostaticConfig, "taylor_green": TaylorGreenConfig,
+                 "poiseuille": PoiseuilleConfig}
 assert set(SCENE_SCHEMAS) == set(SCENES)
 
 
@@ -228,7 +297,9 @@ class AppConfig:
 
     scenario: Any = MISSING
     model: ModelConfig = field(default_factory=ModelConfig)
-    viscosity: float = 0.25  # dynamic viscosity μ (Pa·s for wcsph; the report's units for paper)
+    # dynamic viscosity μ (Pa·s for wcsph; the report's units for paper); None: the scene's own
+    # (0.25 for the Fig. 1 scenes, water for martin_moyce, from scenario.reynolds for the periodic flows)
+    viscosity: Optional[float] = None
     recording: bool = True  # write particles.rrd
     record_every: int = 1  # log every k-th output to the recording
     snapshots: int = 4  # particle snapshots kept in diagnostics.nc (evenly over the run)
@@ -236,6 +307,9 @@ class AppConfig:
     overwrite: bool = False  # rerun a case already completed (or diverged) with the same config
     progress: bool = True  # a progress bar (or, off a terminal, a log line every 10 %) per case
     inject_fault: str = "none"  # for testing failure isolation: none | raise | diverge
+    # A stability sweep (+experiment=stability): diverged cases are its results, so the gather
+    # exits 0 unless a case failed, and draws the stability map (sphsweep/stability.py).
+    expect_divergence: bool = False
 
 
 FAULTS = ("none", "raise", "diverge")
@@ -290,6 +364,10 @@ def validate(cfg: DictConfig) -> RunConfig:
     sc.check()
     mc.check()
     v = app.viscosity
+    if v is None:
+        model = mc.build()
+        v = SCENES[name].default_viscosity(model, **{f.name: getattr(sc, f.name) for f in fields(sc)
+                                                      if f.name != "name"})
     if not (math.isfinite(v) and 0.0 <= v <= 1e4):
         raise ConfigError("viscosity", v, "a dynamic viscosity from 0 to 1e4 (Pa·s)")
     at_least("record_every", app.record_every, 1)

@@ -35,6 +35,9 @@ def sweep_coords(cfg: DictConfig, run, overrides: list[str]) -> dict:
         if key == "model.name":
             continue
         value = OmegaConf.select(cfg, key)
+        if value is None and "=" in o:
+            # A config-group choice that writes elsewhere (+solver=wcsph_h3): its name is the coordinate.
+            value = o.split("=", 1)[1]
         if isinstance(value, (int, float, str, bool)):
             coords[key.replace(".", "_")] = value if not isinstance(value, bool) else int(value)
     return coords

@@ -1,6 +1,5 @@
 """Comparison figures from a gathered sweep: the Fig. 1 grid, kinetic energy, the dam's front."""
 
-from importlib import resources
 from pathlib import Path
 
 import matplotlib
@@ -12,9 +11,12 @@ import numpy as np  # noqa: E402
 
 def martin_moyce() -> np.ndarray:
     """Martin & Moyce (1952) surge front, columns T and Z/a (the packaged CSV with its citation)."""
-    text = resources.files("sphsweep.data").joinpath("martin_moyce_1952_front.csv").read_text()
-    rows = [line for line in text.splitlines() if line and not line.startswith("#")][1:]
-    return np.array([[float(v) for v in r.split(",")] for r in rows])
+    from ..scenes.martin_moyce import reference
+
+    return reference()
+
+
+FIG1_SCENES = ("dam", "single_stream", "multi_stream")
 
 
 def _cases(sweep, keep=("scenario", "viscosity")):
@@ -35,7 +37,13 @@ def snapshots_grid(sweep, path: Path, snapshot: int = 1) -> Path:
     snapshot picks which of each case's snapshots (evenly spaced over its run) is drawn; the
     default, the second of four, is half-way through, while the flow is still moving.
     """
-    scen = list(sweep["scenario"].values)
+    scen = [s for s in sweep["scenario"].values if s in FIG1_SCENES]
+    if not scen:
+        return None
+    sweep = sweep.sel(scenario=scen)
+    keep = [v for v in sweep["viscosity"].values
+            if (sweep["status"].sel(viscosity=v).astype(str) != "").any()]
+    sweep = sweep.sel(viscosity=keep)
     visc = list(sweep["viscosity"].values)
     models = list(sweep["model"].values) if "model" in sweep.dims else [None]
     fig, axes = plt.subplots(len(scen), len(visc) * len(models), squeeze=False,
@@ -125,3 +133,97 @@ def dam_front(sweep, path: Path) -> Path | None:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _label(sel: dict) -> str:
+    return ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                     for k, v in sel.items() if k != "scenario")
+
+
+def _scene_cases(sweep, scene: str):
+    """(label, case dataset with the sweep's other dimensions dropped) for every case of `scene`."""
+    if scene not in list(sweep["scenario"].values):
+        return []
+    out = []
+    for sel, case in _cases(sweep.sel(scenario=[scene])):
+        case = case.squeeze(drop=True) if hasattr(case, "squeeze") else case
+        out.append((_label(sel), case))
+    return out
+
+
+def _finish(fig, ax, path):
+    ax.legend(fontsize=7)
+    fig.set_layout_engine("constrained")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def validation_figures(sweep, folder: Path) -> list[Path]:
+    """One figure per validation scene present, every case of it against the reference."""
+    from ..scenes.poiseuille import STARTUP_TIMES
+
+    folder = Path(folder)
+    made = []
+    cases = _scene_cases(sweep, "martin_moyce")
+    if cases:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        data = martin_moyce()
+        ax.plot(data[:, 0], data[:, 1], "ko", label="Martin & Moyce 1952 (n² = 2, a = 2.25 in)")
+        ax.plot([0, 4.5], [1, 10], "k:", lw=0.8, label="Ritter (shallow water) 1 + 2T, a bound")
+        for label, c in cases:
+            ok = np.isfinite(c["front_z_over_a"].values)
+            ax.plot(c["t_nondim"].values[ok], c["front_z_over_a"].values[ok], label=label)
+        ax.set(xlim=(0, 4.5), ylim=(1, 7), xlabel="T = t √(2g/a)", ylabel="Z / a",
+               title="martin_moyce: surge front")
+        made.append(_finish(fig, ax, folder / "validation_martin_moyce.png"))
+    cases = _scene_cases(sweep, "hydrostatic")
+    if cases:
+        fig, ax = plt.subplots(figsize=(5, 4))
+        depth = cases[0][1]["probe_depth"].values
+        ax.plot(1 - depth, depth, "k-", label="ρ0 g (H − y)")
+        for label, c in cases:
+            p = c["pressure_probe"].dropna("time", how="all")
+            if p.sizes.get("time", 0) == 0:
+                continue
+            ref = c["pressure_exact"].sel(time=p["time"][-1]).values.max() / depth.max()
+            ax.plot(p.isel(time=-1).values / ref, depth, "o", ms=4, label=label)
+        ax.invert_yaxis()
+        ax.set(xlabel="p / (ρ0 g H)", ylabel="depth / H", title="hydrostatic: pressure at the end")
+        made.append(_finish(fig, ax, folder / "validation_hydrostatic.png"))
+    cases = _scene_cases(sweep, "taylor_green")
+    if cases:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        drawn = False
+        for label, c in cases:
+            ke = c["kinetic_energy"].dropna("time")
+            if ke.size == 0:
+                continue
+            t = ke["time"].values
+            ax.semilogy(t, ke.values / ke.values[0], label=label)
+            if not drawn:
+                exact = ke.values / ke.values[0] / (1 + c["ke_ratio_error"].sel(time=ke["time"]).values)
+                ax.semilogy(t, exact, "k--", label="exact e^{−16π² t/Re}")
+                drawn = True
+        ax.set(xlabel="time (s)", ylabel="KE / KE(0)", title="taylor_green: kinetic energy")
+        made.append(_finish(fig, ax, folder / "validation_taylor_green.png"))
+    cases = _scene_cases(sweep, "poiseuille")
+    if cases:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        y = cases[0][1]["profile_y"].values
+        for label, c in cases:
+            prof = c["velocity_profile"].dropna("time", how="all")
+            if prof.sizes.get("time", 0) == 0:
+                continue
+            t_end = float(prof["time"].values[-1])
+            for frac in tuple(STARTUP_TIMES) + (1.0,):
+                k = int(np.argmin(np.abs(prof["time"].values - frac * t_end)))
+                ex = c["velocity_profile_exact"].isel(time=k).values
+                umax = np.nanmax(c["velocity_profile_exact"].isel(time=-1).values)
+                ax.plot(ex / umax, y, "k-", lw=0.8)
+                ax.plot(prof.isel(time=k).values / umax, y, "o", ms=3,
+                        label=label if frac == 1.0 else None)
+        ax.plot([], [], "k-", label="start-up series (t/t_end = 0.02, 0.05, 0.1, 0.2, 1)")
+        ax.set(xlabel="u / u_max", ylabel="y / L", title="poiseuille: velocity profiles")
+        made.append(_finish(fig, ax, folder / "validation_poiseuille.png"))
+    return made

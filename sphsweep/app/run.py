@@ -243,14 +243,27 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
         t_end_reached=solver.t if solver is not None else 0.0,
         steps=solver.step_count if solver is not None else 0,
         wall_s=wall, stepping_wall_s=solver.wall_s if solver is not None else 0.0,
+        compile_s=solver.compile_s if solver is not None else 0.0,
         particle_steps=solver.particle_steps if solver is not None else 0,
         scenario=run.scene, model=run.model.name, viscosity=run.viscosity,
         sweep_coords=json.dumps(sweep_coords), case_dir=str(out_dir), config=config_yaml,
         versions=json.dumps(versions()), git_revision=git_revision(),
         threads=run.threads,
     )
+    if solver is not None and case.summarize is not None and records:
+        try:
+            summary = case.summarize(np.asarray(times), records, case)
+        except Exception as e:  # a summary must never cost the case its diagnostics
+            log.error("%s: summary failed: %s", case_name, e)
+            summary = {}
+        attrs.update(summary)
+        if "error" in summary:
+            log.info("%s: %s = %.4g", case_name, summary.get("error_name", "error"), summary["error"])
+    if solver is not None:
+        attrs.update({f"info_{k}": v for k, v in case.info.items() if isinstance(v, (int, float, str))})
+    dims = case.coords if solver is not None else {}
     if records:
-        ds = case_dataset(np.asarray(times), records, snapshots, attrs)
+        ds = case_dataset(np.asarray(times), records, snapshots, attrs, dims)
     else:
         ds = case_dataset(np.zeros(0), [], [], attrs)
     write_atomic(ds, out_dir / "diagnostics.nc")

@@ -13,21 +13,35 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..diagnostics import VARIABLES
+from ..diagnostics import SUMMARIES, VARIABLES
 
 STATUSES = ("completed", "diverged", "failed")
 
 
-def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], attrs: dict) -> xr.Dataset:
-    """A case's dataset from its output records (one dict of diagnostics per time)."""
+def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], attrs: dict,
+                 dims: dict | None = None) -> xr.Dataset:
+    """A case's dataset from its output records (one dict of diagnostics per time).
+
+    dims: the coordinates of array-valued diagnostics, {dim: (values, long_name, units)}.
+    """
     data = {}
-    names = [k for k in VARIABLES if records and k in records[0]]
-    for k in names:
-        long_name, units = VARIABLES[k]
-        data[k] = xr.Variable("time", np.array([r.get(k, np.nan) for r in records], dtype=float),
-                              {"long_name": long_name, "units": units})
     coords = {"time": xr.Variable("time", np.asarray(times, dtype=float),
                                   {"long_name": "simulated time", "units": "s"})}
+    for dim, (values, long_name, units) in (dims or {}).items():
+        coords[dim] = xr.Variable(dim, np.asarray(values, dtype=float),
+                                  {"long_name": long_name, "units": units})
+    names = [k for k in VARIABLES if records and k in records[0]]
+    for k in names:
+        spec = VARIABLES[k]
+        long_name, units = spec[0], spec[1]
+        if len(spec) == 3:
+            n = coords[spec[2]].size
+            col = np.array([np.broadcast_to(np.asarray(r.get(k, np.nan), dtype=float), (n,))
+                            for r in records])
+            data[k] = xr.Variable(("time", spec[2]), col, {"long_name": long_name, "units": units})
+            continue
+        data[k] = xr.Variable("time", np.array([r.get(k, np.nan) for r in records], dtype=float),
+                              {"long_name": long_name, "units": units})
     if snapshots:
         n = max(s["x"].shape[0] for s in snapshots)
 
@@ -113,15 +127,29 @@ def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
                        total_wall_time=xr.Variable((), float(ds.attrs.get("wall_s", np.nan)),
                                                    {"units": "s"}),
                        end_time_reached=xr.Variable((), float(ds.attrs.get("t_end_reached", np.nan)),
-                                                    {"units": "s"}))
+                                                    {"units": "s"}),
+                       total_particle_steps=xr.Variable((), float(ds.attrs.get("particle_steps", np.nan))),
+                       stepping_wall_time=xr.Variable((), float(ds.attrs.get("stepping_wall_s", np.nan)),
+                                                      {"long_name": "wall time spent stepping (compile apart)", "units": "s"}),
+                       compile_time=xr.Variable((), float(ds.attrs.get("compile_s", np.nan)),
+                                                {"long_name": "JIT compile or cache load before the first step", "units": "s"}),
+                       n_fluid=xr.Variable((), float(ds.attrs.get("info_n_fluid", np.nan))),
+                       spacing=xr.Variable((), float(ds.attrs.get("info_dx", np.nan)),
+                                           {"long_name": "particle spacing", "units": "m"}))
+        # A validation scene's summary errors become variables over the sweep's dimensions.
+        ds = ds.assign({k: xr.Variable((), float(ds.attrs[k]), {"long_name": doc})
+                        for k, doc in SUMMARIES.items() if k in ds.attrs})
+        if "error_name" in ds.attrs:
+            ds = ds.assign(error_name=xr.Variable((), str(ds.attrs["error_name"])))
         ds.attrs = {}
         ds = ds.expand_dims({k: [coords.get(k, "")] for k in keys})
         combined.append(ds)
     # Each case is one point of the (scenario, viscosity, …) grid, so a merge with an outer join
     # places it; combine_by_coords would also try to concatenate along time, which differs in length.
     sweep = xr.merge(combined, join="outer", compat="no_conflicts", combine_attrs="drop")
-    for k in ("status", "reason", "case_dir"):
-        sweep[k] = sweep[k].fillna("").astype(str)
+    for k in ("status", "reason", "case_dir", "error_name"):
+        if k in sweep:
+            sweep[k] = sweep[k].fillna("").astype(str)
     # A key set on the command line but not swept (one value in every case) is kept as a scalar
     # coordinate, not a dimension of length 1; scenario, viscosity and model always stay dimensions.
     for k in keys[3:]:

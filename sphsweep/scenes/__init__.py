@@ -3,8 +3,13 @@
 from dataclasses import dataclass
 from typing import Callable
 
-from . import dam, streams
+from . import dam, hydrostatic, martin_moyce, poiseuille, streams, taylor_green
 from .base import Case
+
+
+def report_viscosity(model, **_) -> float:
+    """The report's first viscosity, 0.25 (model units): the Fig. 1 scenes' default."""
+    return 0.25
 
 
 @dataclass(frozen=True)
@@ -16,6 +21,10 @@ class Scene:
     build: Callable[..., Case]
     defaults: dict
     summary: str
+    # μ when `viscosity` is not given (model, **scene params) -> model units: 0.25 for the Fig. 1
+    # scenes, water for martin_moyce, from the Reynolds number for the periodic flows.
+    default_viscosity: Callable[..., float] = report_viscosity
+    validation: bool = False  # has a reference solution and error measures
 
 
 SCENES: dict[str, Scene] = {
@@ -24,6 +33,17 @@ SCENES: dict[str, Scene] = {
                            "one stream pouring into a tank"),
     "multi_stream": Scene("multi_stream", streams.build_multi, streams.MULTI_DEFAULTS,
                           "three streams at different places and times"),
+    "martin_moyce": Scene("martin_moyce", martin_moyce.build, martin_moyce.DEFAULTS,
+                          "dam break against Martin & Moyce (1952)", martin_moyce.default_viscosity,
+                          True),
+    "hydrostatic": Scene("hydrostatic", hydrostatic.build, hydrostatic.DEFAULTS,
+                         "tank at rest against rho0 g (H - y)", hydrostatic.default_viscosity, True),
+    "taylor_green": Scene("taylor_green", taylor_green.build, taylor_green.DEFAULTS,
+                          "periodic decaying vortex against the exact solution",
+                          taylor_green.default_viscosity, True),
+    "poiseuille": Scene("poiseuille", poiseuille.build, poiseuille.DEFAULTS,
+                        "channel start-up flow against the series solution",
+                        poiseuille.default_viscosity, True),
 }
 
 

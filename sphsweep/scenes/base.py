@@ -7,6 +7,7 @@ both models; the case records both the dimensional and the scaled values.
 
 import math
 from dataclasses import dataclass, field
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -34,6 +35,13 @@ class Case:
     info: dict = field(default_factory=dict)
     diagnostics: tuple = ()
     walls: list = field(default_factory=list)  # wall segments ((x0, y0), (x1, y1)) for drawing
+    # Validation scenes: error measures at each output (solver, case) -> {name: value or array},
+    # and scalar summaries at the end (times (T,), records [dict]) -> {name: value}; their names
+    # and units are in diagnostics.VARIABLES and diagnostics.SUMMARIES.
+    measure: Optional[Callable] = None
+    summarize: Optional[Callable] = None
+    # Coordinates of array-valued measures (probe positions and such): {dim: (values, long_name, units)}.
+    coords: dict = field(default_factory=dict)
 
 
 def lattice(x0: float, x1: float, y0: float, y1: float, dx: float) -> np.ndarray:
@@ -60,6 +68,18 @@ def tank_wall_positions(xmin: float, xmax: float, ymin: float, ytop: float, dx: 
     ys = ymin + (np.arange(n_up) + 0.5) * dx
     sx, sy = np.meshgrid(np.concatenate([xmin - off, xmax + off]), ys)
     return np.concatenate([np.stack([fx.ravel(), fy.ravel()], 1), np.stack([sx.ravel(), sy.ravel()], 1)])
+
+
+def plate_wall_positions(x0: float, x1: float, y: float, dx: float, layers: int,
+                         below: bool) -> np.ndarray:
+    """Wall particles of a plate along y = const, spanning [x0, x1) at spacing dx (a periodic
+    channel's wall): `layers` rows below y (below=True) or above it, at (l + ½) dx from it."""
+    n = max(1, int(round((x1 - x0) / dx)))
+    xs = x0 + (np.arange(n) + 0.5) * (x1 - x0) / n
+    off = (np.arange(layers) + 0.5) * dx
+    ys = y - off if below else y + off
+    gx, gy = np.meshgrid(xs, ys)
+    return np.stack([gx.ravel(), gy.ravel()], 1)
 
 
 def block(pos: np.ndarray, kind, rho, mass: float, active=True, v=None) -> Particles:

@@ -16,7 +16,7 @@ CASES = [
     (["scenario.output_every=10"], "scenario.output_every=10.0 is not allowed; allowed: at most scenario.duration"),
     (["scenario.spacing=-0.01"], "scenario.spacing=-0.01 is not allowed"),
     (["model.h_over_dx=9"], "model.h_over_dx=9.0 is not allowed; allowed: 1 to 5 spacings"),
-    (["model.kernel=cubic"], "model.kernel='cubic' is not allowed; allowed: one of ['muller2d', 'report3d']"),
+    (["model.kernel=cubic"], "model.kernel='cubic' is not allowed; allowed: one of ['muller2d', 'report3d', 'wendland2d']"),
     (["model.timestep=fixed"], "model.dt=None is not allowed"),
     (["threads=0"], "threads=0 is not allowed"),
     (["model.safety=0"], "model.safety=0.0 is not allowed; allowed: a finite number > 0"),

@@ -1,0 +1,104 @@
+"""Hydrostatic tank: water at rest under gravity eased in from zero; pressure against ρ0 g (H − y).
+
+About 10 s on 2 cores at the default 400 fluid particles (wcsph; 20 × 20), 1 min at 6,400.
+
+Geometry in units of L: a tank `tank_width` wide holding water `depth` deep (both 0.5), walls 1.5
+deep high; times in √(L/g). Gravity is eased in over `ramp` by ½(sin((t/t_ramp − ½)π) + 1)
+(REFERENCES.md §5), starting from ρ0 everywhere, and the water then settles for the rest of the run.
+
+Pressure is measured by SPH interpolation (Shepard-normalised, diagnostics.sph_interpolate) at
+probes on the tank's centre line at depths 0.1 H … 0.9 H, never from raw particle values, and
+compared with ρ0 g(t) (H − y), where g(t) is the eased gravity and H the initial depth (the column's
+weight is ρ0 g H whatever its compression). Error measures (diagnostics.nc):
+`pressure_probe`, `pressure_exact` (probe_depth), `hydrostatic_error_max` and `_mean` over the
+probes relative to ρ0 g H at each output; summary attributes over the last quarter of the run
+(after the ramp, the water at rest): `hydrostatic_error_max` and `_mean` of the pressure averaged
+over that window (the accuracy target's measure; see `summarize` for why averaged),
+`hydrostatic_error_instant_max` (the largest instantaneous error in it) and `hydrostatic_ringing`
+(the largest standard deviation of a probe's pressure in it, over ρ0 g H).
+"""
+
+import math
+
+import numpy as np
+
+from ..core.models import Model
+from ..diagnostics import sph_interpolate
+from .base import Case, lattice, spacing_for, tank_case
+
+DEFAULTS = dict(n_particles=400, spacing=None, depth=0.5, tank_width=0.5, ramp=1.0,
+                duration=4.0, output_every=0.05)
+PROBE_DEPTHS = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9])  # / H
+
+
+def default_viscosity(model: Model, **_) -> float:
+    """μ: 0.25 in the model's units, as the Fig. 1 scenes (it only damps the settling)."""
+    return 0.25
+
+
+def build(model: Model, mu: float, *, n_particles=400, spacing=None, depth=0.5, tank_width=0.5,
+          ramp=1.0, duration=4.0, output_every=0.05) -> Case:
+    """The hydrostatic tank for `model` at dynamic viscosity mu."""
+    L, g = model.length_scale, model.gravity
+    W = tank_width * L
+    dx = spacing_for(n_particles, depth * tank_width * L * L, spacing, fit=W)
+    H = dx * max(1, round(depth * L / dx))
+    ts = math.sqrt(L / g)
+    fluid = lattice(0.0, W, 0.0, H, dx)
+    case = tank_case(
+        "hydrostatic", model, mu, dx=dx, width=W, wall_height=3 * H, top=3 * H, fluid=fluid,
+        fluid_depth=None, pool=0, expected_speed=math.sqrt(2 * g * H),
+        end_time=duration * ts, output_every=output_every * ts,
+        info=dict(depth=H, ramp_time=ramp * ts),
+    )
+    case.params = case.params._replace(ramp_time=ramp * ts)
+    probes = np.stack([np.full(PROBE_DEPTHS.size, 0.5 * W), H * (1.0 - PROBE_DEPTHS)], 1)
+    case.coords = {"probe_depth": (PROBE_DEPTHS, "probe depth below the initial surface over H", "1")}
+    case.measure = lambda solver, c: measure(solver, c, probes)
+    case.summarize = summarize
+    return case
+
+
+def gravity_now(case: Case, t: float) -> float:
+    """|g(t)| (m/s²): the eased gravity the solver applies (core.integrators.gravity_at)."""
+    tr = case.params.ramp_time
+    f = 0.5 * (math.sin((t / tr - 0.5) * math.pi) + 1.0) if tr > 0 and t < tr else 1.0
+    return f * case.info["g"]
+
+
+def measure(solver, case: Case, probes: np.ndarray) -> dict:
+    st = solver.state
+    H, rho0, g = case.info["depth"], case.info["rho0"], case.info["g"]
+    p = sph_interpolate(st, probes, st.p, case.params.h)
+    exact = rho0 * gravity_now(case, solver.t) * (H - probes[:, 1])
+    err = np.abs(p - exact) / (rho0 * g * H)
+    return dict(pressure_probe=p, pressure_exact=exact,
+                hydrostatic_error_max=float(np.nanmax(err)) if np.isfinite(err).any() else math.nan,
+                hydrostatic_error_mean=float(np.nanmean(err)) if np.isfinite(err).any() else math.nan)
+
+
+def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
+    """Errors of the pressure averaged over the last quarter of the run (after the ramp), and the
+    largest instantaneous error in that window.
+
+    The average is the hydrostatic pressure a gauge reads: a weakly compressible column keeps
+    ringing with acoustic modes of period ~4H/c0 (0.064 s at the defaults; the window holds five)
+    that δ-SPH and the artificial viscosity damp the more slowly the finer the resolution (at
+    1,600 particles their amplitude is still ~2 % of ρ0 g H at the end; measured). They are the
+    model's artificial compressibility, not its hydrostatics, and are reported apart.
+    """
+    t = np.asarray(times)
+    if t.size == 0:
+        return {}
+    late = (t >= 0.75 * case.end_time) & (t >= case.params.ramp_time)
+    if not late.any():
+        late = t == t.max()
+    ref = case.info["rho0"] * case.info["g"] * case.info["depth"]
+    p = np.array([r["pressure_probe"] for r in records])[late]
+    e = np.array([r["pressure_exact"] for r in records])[late]
+    avg = np.abs(np.nanmean(p, 0) - np.nanmean(e, 0)) / ref
+    inst = np.array([r["hydrostatic_error_max"] for r in records])[late]
+    return dict(hydrostatic_error_max=float(np.nanmax(avg)), hydrostatic_error_mean=float(np.nanmean(avg)),
+                hydrostatic_error_instant_max=float(np.nanmax(inst)),
+                hydrostatic_ringing=float(np.nanmax(np.nanstd(p, 0)) / ref),
+                error=float(np.nanmax(avg)), error_name="hydrostatic_error_max")

@@ -1,0 +1,98 @@
+"""The linear (von Neumann) step limit of sphsweep/stability.py: textbook limits, and the claim that
+wcsph's continuity-leapfrog is held only by its damping terms, checked against a solver run."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sphsweep.stability import lattice_operators, linear_step_limit
+
+# A lattice of unit spacing, unit sound speed: dt comes out in units of dx/c.
+LATTICE = dict(h=2.5, dx=1.0, volume=1.0, c=1.0, pressure="momentum", viscosity="morris")
+
+
+def omega_max(kernel, density="summation", h=2.5):
+    ops = lattice_operators(kernel, h, 1.0, 1.0)
+    g = ops["G"] * (ops["G"] if density == "continuity" else ops["G_rho"])
+    return math.sqrt(np.maximum(g.sum(1), 0).max())
+
+
+@pytest.mark.parametrize("kernel", ["muller2d", "wendland2d"])
+def test_undamped_leapfrog_holds_to_omega_dt_2(kernel):
+    # Kick-drift-kick on an undamped oscillator is stable exactly for ω dt ≤ 2.
+    dt = linear_step_limit(kernel=kernel, **LATTICE, nu=0.0, integrator="leapfrog",
+                           density="summation", delta=0.0, av_alpha=0.0, tol=1e-9)
+    assert dt * omega_max(kernel) == pytest.approx(2.0, rel=1e-4)
+
+
+def test_paper_scheme_holds_to_omega_dt_2_over_root_3():
+    # The report's X̃ = X + dt V, X' = X̃ + dt² a(X̃), V' = (X' − X)/dt on an oscillator has the
+    # amplification matrix [[1 − z², 1 − z²], [−z², 1 − z²]] (z = ω dt): stable up to z² = 4/3.
+    kw = dict(kernel="muller2d", h=1.75, dx=1.0, volume=1.0, c=1.0, pressure="muller",
+              viscosity="muller", nu=0.0, delta=0.0, av_alpha=0.0, tol=1e-9)
+    dt = linear_step_limit(**kw, integrator="paper", density="summation")
+    om = omega_max("muller2d", h=1.75) / math.sqrt(2)  # Müller's (p_i + p_j)/2 halves ω²
+    assert dt * om == pytest.approx(2 / math.sqrt(3), rel=1e-4)
+
+
+def test_paper_viscous_limit_is_two_over_the_largest_rate():
+    # With (almost) no pressure, Müller's viscosity under the report's scheme is V' = V(1 − λ dt):
+    # stable for λ dt ≤ 2, λ = ν max_k L(k).
+    nu = 1.0
+    kw = dict(kernel="muller2d", h=1.75, dx=1.0, volume=1.0, c=1e-6, pressure="muller",
+              viscosity="muller", nu=nu, delta=0.0, av_alpha=0.0, tol=1e-9)
+    dt = linear_step_limit(**kw, integrator="paper", density="summation")
+    lam = nu * lattice_operators("muller2d", 1.75, 1.0, 1.0)["L"].max()
+    assert dt * lam == pytest.approx(2.0, rel=1e-3)
+
+
+@pytest.mark.parametrize("kernel", ["muller2d", "wendland2d"])
+def test_continuity_leapfrog_needs_its_damping(kernel):
+    # ρ kicked beside v makes the acoustic pair (v, ρ) forward Euler: undamped, some mode grows at
+    # any step (here by more than 1e-9 per step already at dt = 1 % of the CFL step).
+    base = dict(kernel=kernel, **LATTICE, nu=0.0, integrator="leapfrog", density="continuity")
+    cfl_step = 0.125 * 2.5  # cfl · h / c with h = 2.5 dx
+    assert linear_step_limit(**base, delta=0.0, av_alpha=0.0, tol=1e-9) < 0.01 * cfl_step
+    # δ-SPH (0.1) and artificial viscosity (0.02) give it an edge right at the published CFL
+    # coefficient: 1.00 of it for Wendland, 1.06 for Müller's spiky (tol 1e-3, computed).
+    edge = linear_step_limit(**base, delta=0.1, av_alpha=0.02) / cfl_step
+    assert 0.85 < edge < 1.15
+    # Viscosity adds damping: at ν = 0.5 c dx the edge is well above it.
+    assert linear_step_limit(**{**base, "nu": 0.5}, delta=0.1, av_alpha=0.02) / cfl_step > 2.0
+
+
+@pytest.mark.slow
+def test_periodic_box_grows_where_the_theory_says():
+    """A periodic box of wcsph fluid at rest (no gravity), seeded with velocities of 1e-6 c0: at half
+    the predicted edge the noise dies away, at twice it grows by orders of magnitude within 2000
+    steps (measured: ×0.3 and ×10³ by step 1000, then the compression guard)."""
+    import numba
+
+    from sphsweep.core.models import get_model, params
+    from sphsweep.core.solver import Solver
+    from sphsweep.core.state import FLUID, Domain
+    from sphsweep.scenes.base import block, lattice
+
+    numba.set_num_threads(1)
+    n, c0 = 32, 10.0
+    dx = 1.0 / n
+    # The energy guard is off: the seeded noise is the only energy, and growing it is the point.
+    model = get_model("wcsph").with_(timestep="fixed", guard_energy=0.0)
+    h = model.h_over_dx * dx
+    edge = linear_step_limit(kernel=model.kernel, h=h, dx=dx, volume=dx * dx, c=c0, nu=0.0,
+                             integrator="leapfrog", density="continuity", pressure="momentum",
+                             viscosity="morris", delta=model.delta, av_alpha=model.av_alpha)
+    growth = {}
+    for factor in (0.5, 2.0):
+        dom = Domain(0.0, 1.0, 0.0, 1.0, True, True)
+        prm = params(model.with_(dt=factor * edge), dx=dx, mu=0.0, domain=dom, expected_speed=1.0,
+                     c0=c0, gravity=(0.0, 0.0))
+        v = 1e-6 * c0 * np.random.default_rng(1).standard_normal((n * n, 2))
+        s = Solver(block(lattice(0, 1, 0, 1, dx), FLUID, model.rho0, model.rho0 * dx * dx, v=v),
+                   dom, prm)
+        v0 = np.abs(s.state.v).max()
+        s.advance_to(math.inf, max_steps=2000)
+        growth[factor] = (np.abs(s.state.v).max() / v0) if not s.finished else math.inf
+    assert growth[0.5] < 10.0, growth
+    assert growth[2.0] > 1e3, growth
