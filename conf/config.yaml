@@ -39,6 +39,7 @@ threads: 1           # numba threads per case (parallel sweeps: one per case is 
 overwrite: false     # rerun cases already completed with the same config (default: skip them)
 progress: true       # progress bar per case (a log line every 10 % when not on a terminal)
 inject_fault: none   # testing only: none | raise | diverge
+expect_divergence: false  # a diverged case is a result, not a failure (+experiment=stability sets it)
 
 hydra:
   run:

@@ -41,6 +41,7 @@ VARIABLES = {
     "umax_error": ("relative error of max|u| against U exp(bt)", "1"),
     "velocity_l1_error": ("mean |u - u_exact| over the mean |u_exact|", "1"),
     "umax": ("maximum fluid speed (Taylor-Green)", "m s-1"),
+    "t_scaled": ("time in the scene's own unit (L/U for taylor_green, L^2/nu for poiseuille)", "1"),
     "velocity_profile": ("SPH-interpolated x velocity, averaged along x", "m s-1", "profile_y"),
     "velocity_profile_exact": ("start-up series solution u(y, t)", "m s-1", "profile_y"),
     "profile_error": ("max over heights of |u - u_exact| / u_max", "1"),

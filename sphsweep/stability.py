@@ -615,7 +615,8 @@ def draw_map(ds: xr.Dataset, scenario: str, model: str, path: Path) -> Path | No
     if axis == "model_safety":
         handles += [Line2D([], [], color="black", ls="-", label="predicted edge (linear, at rest)"),
                     Line2D([], [], color="black", ls="--", label="predicted edge (with the flow's speed)"),
-                    Line2D([], [], color="grey", ls=":", lw=2, label="published limits (safety 1)")]
+                    Line2D([], [], color="grey", ls=":", lw=2, label="published limits (safety 1)"),
+                    Line2D([], [], color="black", ls="", marker="^", label="edge above the axis (open: with flow)")]
     elif axis == "model_dt":
         handles += [Line2D([], [], color="black", ls="-", label="predicted dt limit (linear)"),
                     Line2D([], [], color="grey", ls=":", lw=2, label="adaptive step at rest")]

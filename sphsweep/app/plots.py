@@ -199,31 +199,45 @@ def validation_figures(sweep, folder: Path) -> list[Path]:
             ke = c["kinetic_energy"].dropna("time")
             if ke.size == 0:
                 continue
-            t = ke["time"].values
+            t = c["t_scaled"].sel(time=ke["time"]).values
             ax.semilogy(t, ke.values / ke.values[0], label=label)
             if not drawn:
                 exact = ke.values / ke.values[0] / (1 + c["ke_ratio_error"].sel(time=ke["time"]).values)
                 ax.semilogy(t, exact, "k--", label="exact e^{−16π² t/Re}")
                 drawn = True
-        ax.set(xlabel="time (s)", ylabel="KE / KE(0)", title="taylor_green: kinetic energy")
+        ax.set(xlabel="t U / L", ylabel="KE / KE(0)", title="taylor_green: kinetic energy",
+               ylim=(1e-3, 1.2))
         made.append(_finish(fig, ax, folder / "validation_taylor_green.png"))
     cases = _scene_cases(sweep, "poiseuille")
     if cases:
-        fig, ax = plt.subplots(figsize=(6, 4))
+        fig, ax = plt.subplots(figsize=(6.5, 4.5))
         y = cases[0][1]["profile_y"].values
-        for label, c in cases:
+        colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        off = []
+        drawn = False
+        for n, (label, c) in enumerate(cases):
             prof = c["velocity_profile"].dropna("time", how="all")
             if prof.sizes.get("time", 0) == 0:
                 continue
-            t_end = float(prof["time"].values[-1])
-            for frac in tuple(STARTUP_TIMES) + (1.0,):
-                k = int(np.argmin(np.abs(prof["time"].values - frac * t_end)))
-                ex = c["velocity_profile_exact"].isel(time=k).values
-                umax = np.nanmax(c["velocity_profile_exact"].isel(time=-1).values)
-                ax.plot(ex / umax, y, "k-", lw=0.8)
-                ax.plot(prof.isel(time=k).values / umax, y, "o", ms=3,
-                        label=label if frac == 1.0 else None)
-        ax.plot([], [], "k-", label="start-up series (t/t_end = 0.02, 0.05, 0.1, 0.2, 1)")
-        ax.set(xlabel="u / u_max", ylabel="y / L", title="poiseuille: velocity profiles")
+            ts = c["t_scaled"].sel(time=prof["time"]).values
+            umax = np.nanmax(c["velocity_profile_exact"].sel(time=prof["time"]).isel(time=-1).values)
+            if np.nanmax(prof.values) > 1.3 * umax:
+                off.append(label)
+                continue
+            for frac in tuple(STARTUP_TIMES) + (ts[-1],):
+                k = int(np.argmin(np.abs(ts - frac)))
+                ex = c["velocity_profile_exact"].sel(time=prof["time"]).isel(time=k).values
+                if not drawn:
+                    ax.plot(ex / umax, y, "k-", lw=0.8)
+                ax.plot(prof.isel(time=k).values / umax, y, "o", ms=3, color=colours[n % len(colours)],
+                        label=label if frac == ts[-1] else None)
+            drawn = True
+        ax.plot([], [], "k-", label="start-up series at t ν/L² = 0.02, 0.05, 0.1, 0.2 and the end")
+        title = "poiseuille: velocity profiles"
+        if off:
+            title += f" ({len(off)} case(s) off scale, > 1.3 u_max: " + \
+                ", ".join(sorted({lb.split(", ")[1] if ", " in lb else lb for lb in off})) + ")"
+        ax.set(xlabel="u / u_max", ylabel="y / L", title=title, xlim=(0, 1.3))
+        ax.title.set_fontsize(9)
         made.append(_finish(fig, ax, folder / "validation_poiseuille.png"))
     return made

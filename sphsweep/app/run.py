@@ -124,9 +124,10 @@ def previous_result(out_dir: Path, config_yaml: str, case_name: str) -> CaseResu
 
 
 def strip_switches(config_yaml: str) -> str:
-    """The config without the keys that do not change results (overwrite, progress)."""
+    """The config without the keys that do not change results (overwrite, progress,
+    expect_divergence)."""
     return "\n".join(line for line in config_yaml.splitlines()
-                     if not line.startswith(("overwrite:", "progress:")))
+                     if not line.startswith(("overwrite:", "progress:", "expect_divergence:")))
 
 
 def clean_stale(out_dir: Path) -> None:

@@ -102,7 +102,8 @@ def measure(solver, case: Case, probes: np.ndarray, ys: np.ndarray) -> dict:
     prof = np.nanmean(u, axis=1) if np.isfinite(u).any() else np.full(ys.size, np.nan)
     exact = exact_profile(ys, solver.t, info["body_force"], info["nu"], info["L"])
     err = float(np.nanmax(np.abs(prof - exact)) / info["u_max"]) if np.isfinite(prof).any() else math.nan
-    return dict(velocity_profile=prof, velocity_profile_exact=exact, profile_error=err)
+    return dict(velocity_profile=prof, velocity_profile_exact=exact, profile_error=err,
+                t_scaled=solver.t / info["time_scale"])
 
 
 def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:

@@ -103,7 +103,7 @@ def measure(solver, case: Case) -> dict:
     decay = math.exp(b * solver.t)
     l1 = float(np.linalg.norm(u - ue, axis=1).mean() / np.linalg.norm(ue, axis=1).mean())
     return dict(ke_ratio_error=ke / info["ke0"] / decay**2 - 1.0, umax_error=umax / (U * decay) - 1.0,
-                velocity_l1_error=l1, umax=umax)
+                velocity_l1_error=l1, umax=umax, t_scaled=solver.t / info["time_scale"])
 
 
 def decay_rate(t: np.ndarray, y: np.ndarray) -> float:

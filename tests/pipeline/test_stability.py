@@ -137,7 +137,7 @@ def test_gather_exit_codes_follow_expect_divergence(stress, tmp_path):
 
 
 def test_bad_input_is_one_line(tmp_path):
-    r = sphsweep("+scenario=dam", "+expect_divergence=maybe", f"hydra.run.dir={tmp_path}")
+    r = sphsweep("+scenario=dam", "expect_divergence=maybe", f"hydra.run.dir={tmp_path}")
     assert r.returncode == 2
     lines = [x for x in r.stderr.strip().splitlines() if x]
     assert len(lines) == 1 and "expect_divergence" in lines[0] and "maybe" in lines[0], r.stderr

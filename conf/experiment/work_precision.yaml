@@ -1,0 +1,19 @@
+# @package _global_
+# Run time against error: the validation scenes x four spacings x solver variants (conf/solver/).
+#   python -m sphsweep +experiment=work_precision            (then python -m sphsweep.bench.work_precision --collect DIR)
+#   make bench                                               (this sweep, the scaling run, the figure and table)
+# Lighter: +experiment=work_precision 'scenario.n_particles=100,400' '+solver=wcsph,paper'
+defaults:
+  - override /hydra/launcher: joblib
+hydra:
+  mode: MULTIRUN
+  launcher:
+    n_jobs: 2
+  sweeper:
+    params:
+      +scenario: martin_moyce,taylor_green,hydrostatic
+      scenario.n_particles: 100,400,1600,6400
+      +solver: wcsph,wcsph_safety05,wcsph_spiky,wcsph_muller_pressure,wcsph_symplectic,wcsph_h3,paper,paper_safety05,paper_report3d
+recording: false
+progress: false
+snapshots: 1

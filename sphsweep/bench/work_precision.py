@@ -1,0 +1,363 @@
+"""`python -m sphsweep.bench.work_precision` (`make bench`): run time against error.
+
+Runs, into --out (default outputs/bench):
+
+1. the Hydra sweep `python -m sphsweep +experiment=work_precision` (conf/experiment/
+   work_precision.yaml: the validation scenes martin_moyce, taylor_green, hydrostatic × four
+   particle counts × the solver variants of conf/solver/: kernel, pressure form, integrator,
+   h/dx, time-step safety factor, and the `paper` model) into OUT/sweep;
+2. a scaling run: the wcsph dam break from 500 to 200,000 fluid particles, each in a fresh process,
+   giving the stepping cost per particle-step and the peak memory per particle;
+3. the naive O(N²) numpy loop of the report (bench/naive.py) at the sizes where it finishes,
+   so that every speed figure is also a ratio against it;
+
+then collects everything into OUT/work_precision.nc, draws OUT/work_precision.png (error against
+stepping wall time, log-log, per scene, a line per variant, the Pareto front marked) and
+OUT/scaling.png, and writes OUT/work_precision.md (the README's tables). `--collect DIR` redoes
+the collection for a sweep folder already run; `--quick` runs a tiny ladder (the smoke test).
+
+Wall times are the solver's stepping time (compile or cache load apart, `compile_s`), of cases
+run two at a time on the joblib launcher, one thread each.
+"""
+
+import argparse
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .accuracy import TARGETS
+
+SCENES = ("martin_moyce", "taylor_green", "hydrostatic")
+SOLVERS = ("wcsph", "wcsph_safety05", "wcsph_spiky", "wcsph_muller_pressure", "wcsph_symplectic",
+           "wcsph_h3", "paper", "paper_safety05", "paper_report3d")
+LEVELS = (100, 400, 1600, 6400)
+SCALING = (500, 2000, 8000, 32000, 128000, 200000)
+NAIVE = (500, 1000, 2000, 5000)
+QUICK = ["+scenario=taylor_green", "scenario.n_particles=100,400", "+solver=wcsph,paper",
+         "scenario.duration=0.05"]
+
+
+def run_sweep(out: Path, extra=()) -> Path:
+    sweep = out / "sweep"
+    cmd = [sys.executable, "-m", "sphsweep", "+experiment=work_precision",
+           f"hydra.sweep.dir={sweep}", *extra]
+    print("+", " ".join(cmd[1:]), flush=True)
+    subprocess.run(cmd, check=False)  # a diverged case is a result, not a failure of the benchmark
+    return sweep
+
+
+def scaling_case(n: int, steps: int) -> dict:
+    """One size of the scaling run, in this process: stepping cost and peak memory (RSS) growth."""
+    from ..core.models import get_model
+    from ..core.solver import Solver
+    from ..scenes import get_scene
+
+    import numba
+
+    numba.set_num_threads(1)
+    warm = get_scene("dam").build(get_model("wcsph"), 0.25, n_particles=200)
+    Solver(warm.particles, warm.domain, warm.params, warm.emitters).advance_to(math.inf, max_steps=2)
+    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    case = get_scene("dam").build(get_model("wcsph"), 0.25, n_particles=n)
+    s = Solver(case.particles, case.domain, case.params, case.emitters)
+    s.advance_to(math.inf, max_steps=5)  # the flow under way, the arrays reordered once
+    w0, p0 = s.wall_s, s.particle_steps
+    s.advance_to(math.inf, max_steps=steps)
+    wall = s.wall_s - w0
+    rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    n_total = int(case.particles.n)
+    return dict(n_fluid=int(case.info["n_fluid"]), n_total=n_total, steps=steps, wall_s=wall,
+                particle_steps_per_s=(s.particle_steps - p0) / wall,
+                ns_per_particle_step=1e9 * wall / (s.particle_steps - p0),
+                peak_rss_growth_bytes=rss1 - rss0, bytes_per_particle=(rss1 - rss0) / n_total,
+                mean_neighbours=float(s.state.nnb[s.state.fluid].mean()))
+
+
+def naive_case(n: int, steps: int = 2) -> dict:
+    from ..core.models import get_model
+    from ..scenes import get_scene
+    from .naive import naive_paper_step
+
+    case = get_scene("dam").build(get_model("paper"), 0.25, n_particles=n)
+    fl = case.particles.kind == 0
+    x, v, m = case.particles.x[fl].copy(), case.particles.v[fl].copy(), case.particles.mass[fl].copy()
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        naive_paper_step(x, v, m, case.params, case.params.dt)
+    wall = time.perf_counter() - t0
+    return dict(n_fluid=int(fl.sum()), steps=steps, wall_s=wall, particle_steps_per_s=fl.sum() * steps / wall)
+
+
+def run_scaling(sizes, steps: int) -> list[dict]:
+    rows = []
+    for n in sizes:
+        r = subprocess.run([sys.executable, "-m", "sphsweep.bench.work_precision", "--scaling-case",
+                            str(n), "--steps", str(steps)], capture_output=True, text=True)
+        if r.returncode != 0:
+            print(f"scaling n={n}: failed: {r.stderr[-500:]}", file=sys.stderr)
+            continue
+        rows.append(json.loads(r.stdout.strip().splitlines()[-1]))
+        print(json.dumps(rows[-1]), flush=True)
+    return rows
+
+
+def collect_cases(sweep: Path) -> list[dict]:
+    """One dict per case of the sweep, from each case's own diagnostics.nc attributes."""
+    import xarray as xr
+
+    from ..io.dataset import find_cases
+
+    rows = []
+    for path in find_cases(sweep):
+        with xr.open_dataset(path, engine="netcdf4") as f:
+            at = dict(f.attrs)
+        c = json.loads(at["sweep_coords"])
+        scene = at["scenario"]
+        rows.append(dict(scene=scene, solver=str(c.get("solver", at["model"])), model=at["model"],
+                         n_particles=int(c.get("scenario_n_particles", 0)), status=at["status"],
+                         error=float(at.get(TARGETS[scene][0], math.nan)) if scene in TARGETS else math.nan,
+                         wall_s=float(at["stepping_wall_s"]), compile_s=float(at.get("compile_s", math.nan)),
+                         steps=int(at["steps"]), particle_steps=int(at["particle_steps"]),
+                         n_fluid=int(at.get("info_n_fluid", 0)), spacing=float(at.get("info_dx", math.nan))))
+    return rows
+
+
+def naive_rate_at(naive: list[dict], n: float) -> float:
+    """The naive loop's particle-steps/s at n particles: c / n fitted to the measured sizes (O(N²))."""
+    if not naive:
+        return math.nan
+    c = np.median([r["particle_steps_per_s"] * r["n_fluid"] for r in naive])
+    return float(c / n)
+
+
+def pareto(points: list[tuple[float, float]]) -> list[int]:
+    """Indices of the points (wall, error) that no other point beats in both (lower is better)."""
+    keep = []
+    for i, (w, e) in enumerate(points):
+        if not (math.isfinite(w) and math.isfinite(e)):
+            continue
+        if not any((w2 <= w and e2 <= e) and (w2 < w or e2 < e)
+                   for j, (w2, e2) in enumerate(points) if j != i and math.isfinite(w2) and math.isfinite(e2)):
+            keep.append(i)
+    return sorted(keep, key=lambda i: points[i][0])
+
+
+def dominance(rows: list[dict], scene: str) -> tuple[int, int]:
+    """(paper points dominated by some wcsph point, paper points) for one scene."""
+    pts = [r for r in rows if r["scene"] == scene and math.isfinite(r["error"]) and r["status"] == "completed"]
+    paper = [r for r in pts if r["model"] == "paper"]
+    wc = [r for r in pts if r["model"] == "wcsph"]
+    dom = sum(any(w["wall_s"] <= p["wall_s"] and w["error"] <= p["error"] for w in wc) for p in paper)
+    return dom, len(paper)
+
+
+def to_dataset(rows, scaling, naive, command: str):
+    import xarray as xr
+
+    scenes = sorted({r["scene"] for r in rows}, key=lambda s: SCENES.index(s) if s in SCENES else 99)
+    solvers = [s for s in SOLVERS if any(r["solver"] == s for r in rows)] + \
+        sorted({r["solver"] for r in rows} - set(SOLVERS))
+    levels = sorted({r["n_particles"] for r in rows})
+    shape = (len(scenes), len(solvers), len(levels))
+    names = ("error", "wall_s", "compile_s", "steps", "particle_steps", "n_fluid", "spacing")
+    data = {k: np.full(shape, np.nan) for k in names}
+    status = np.full(shape, "", dtype=object)
+    front = np.zeros(shape, dtype=np.int8)
+    for r in rows:
+        i, j, k = scenes.index(r["scene"]), solvers.index(r["solver"]), levels.index(r["n_particles"])
+        for key in names:
+            data[key][i, j, k] = r[key]
+        status[i, j, k] = r["status"]
+    for i, sc in enumerate(scenes):
+        idx = [(j, k) for j in range(len(solvers)) for k in range(len(levels))
+               if status[i, j, k] == "completed"]
+        pts = [(data["wall_s"][i, j, k], data["error"][i, j, k]) for j, k in idx]
+        for p in pareto(pts):
+            front[i][idx[p]] = 1
+    rate = data["particle_steps"] / data["wall_s"]
+    naive_ref = np.vectorize(lambda n: naive_rate_at(naive, n))(data["n_fluid"])
+    dims = ("scene", "solver", "level")
+    ds = xr.Dataset(
+        {
+            "error": (dims, data["error"], {"long_name": "the scene's accuracy measure (accuracy.TARGETS)"}),
+            "wall_time": (dims, data["wall_s"], {"long_name": "stepping wall time (compile apart)", "units": "s"}),
+            "compile_time": (dims, data["compile_s"], {"units": "s"}),
+            "steps": (dims, data["steps"]),
+            "particle_steps": (dims, data["particle_steps"]),
+            "particle_steps_per_s": (dims, rate),
+            "speedup_vs_naive": (dims, rate / naive_ref, {"long_name": "particle-steps/s over the naive O(N^2) loop's at the same N (c/N fit)"}),
+            "n_fluid": (dims, data["n_fluid"]),
+            "spacing": (dims, data["spacing"], {"units": "m"}),
+            "status": (dims, status.astype(str)),
+            "pareto": (dims, front, {"long_name": "1 on the scene's Pareto front of (wall time, error)"}),
+            "target": (("scene",), np.array([TARGETS[s][1] for s in scenes])),
+            "target_name": (("scene",), np.array([TARGETS[s][0] for s in scenes])),
+        },
+        coords={"scene": scenes, "solver": solvers, "level": levels},
+        attrs={"title": "sphsweep work-precision benchmark", "command": command,
+               "created": time.strftime("%Y-%m-%d %H:%M:%S"), "cpus": os.cpu_count(),
+               "float32": "not offered: the core computes in float64 only"},
+    )
+    if scaling:
+        ds = ds.assign_coords(size=[r["n_fluid"] for r in scaling])
+        for key in ("n_total", "ns_per_particle_step", "particle_steps_per_s", "bytes_per_particle",
+                    "mean_neighbours", "wall_s", "steps"):
+            ds[f"scaling_{key}"] = ("size", np.array([r[key] for r in scaling], dtype=float))
+        ds["scaling_speedup_vs_naive"] = ("size", np.array(
+            [r["particle_steps_per_s"] / naive_rate_at(naive, r["n_fluid"]) for r in scaling]))
+    if naive:
+        ds = ds.assign_coords(naive_size=[r["n_fluid"] for r in naive])
+        ds["naive_particle_steps_per_s"] = ("naive_size", np.array([r["particle_steps_per_s"] for r in naive]))
+        ds["naive_wall_s"] = ("naive_size", np.array([r["wall_s"] for r in naive]))
+    return ds
+
+
+def figure(ds, path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    scenes = list(ds["scene"].values)
+    fig, axes = plt.subplots(1, len(scenes), figsize=(5.2 * len(scenes), 4.4), squeeze=False,
+                             layout="constrained")
+    for ax, sc in zip(axes[0], scenes):
+        c = ds.sel(scene=sc)
+        for sv in c["solver"].values:
+            w, e = c["wall_time"].sel(solver=sv).values, c["error"].sel(solver=sv).values
+            ok = np.isfinite(w) & np.isfinite(e) & (e > 0) & (c["status"].sel(solver=sv).values == "completed")
+            if ok.any():
+                ax.loglog(w[ok], e[ok], "--" if str(sv).startswith("paper") else "-", marker="o",
+                          ms=3, label=str(sv))
+        on = c["pareto"].values == 1
+        w, e = c["wall_time"].values[on], c["error"].values[on]
+        o = np.argsort(w)
+        ax.step(w[o], e[o], "k-", where="post", lw=2, alpha=0.35, label="Pareto front")
+        ax.axhline(float(c["target"]), color="r", ls=":", label=f"target {float(c['target']):g}")
+        ax.set(title=f"{sc}: {str(c['target_name'].values)}", xlabel="stepping wall time (s)",
+               ylabel="error")
+    axes[0][0].legend(fontsize=7)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def scaling_figure(ds, path: Path) -> Path | None:
+    if "size" not in ds.coords:
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
+    ax.loglog(ds["size"], ds["scaling_ns_per_particle_step"], "o-", label="sphsweep wcsph (1 thread)")
+    if "naive_size" in ds.coords:
+        ax.loglog(ds["naive_size"], 1e9 / ds["naive_particle_steps_per_s"], "s--", label="naive O(N²) numpy")
+    ax2 = ax.twinx()
+    ax2.semilogx(ds["size"], ds["scaling_bytes_per_particle"], "g^:", label="peak memory per particle")
+    ax2.set_ylabel("peak memory growth per particle (B)", color="g")
+    ax.set(xlabel="fluid particles (dam break)", ylabel="ns per fluid particle-step")
+    ax.legend(fontsize=7, loc="upper left")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def table(ds, rows) -> str:
+    out = ["| scene | solver | particles | error | wall (s) | particle-steps/s | × naive | steps | Pareto |",
+           "|---|---|---:|---:|---:|---:|---:|---:|:-:|"]
+    for sc in ds["scene"].values:
+        c = ds.sel(scene=sc)
+        for sv in c["solver"].values:
+            for lv in c["level"].values:
+                d = c.sel(solver=sv, level=lv)
+                if not str(d["status"].values):
+                    continue
+                st = str(d["status"].values)
+                e = float(d["error"])
+                out.append(f"| {sc} | {sv} | {int(d['n_fluid']):,} | "
+                           f"{'%.3g' % e if st == 'completed' else st} | {float(d['wall_time']):.2f} | "
+                           f"{float(d['particle_steps_per_s']):.3g} | {float(d['speedup_vs_naive']):.3g} | "
+                           f"{int(d['steps'])} | {'●' if int(d['pareto']) else ''} |")
+    out += ["", "| scene | target | cheapest configuration meeting it | wall (s) | most accurate | "
+            "paper points dominated by a wcsph point |", "|---|---|---|---:|---|---|"]
+    for sc in ds["scene"].values:
+        c = ds.sel(scene=sc)
+        tgt = float(c["target"])
+        ok = (c["status"] == "completed") & (c["error"] <= tgt)
+        if bool(ok.any()):
+            w = c["wall_time"].where(ok)
+            j, k = np.unravel_index(int(np.nanargmin(w.values)), w.shape)
+            cheap = f"{c['solver'].values[j]} at {int(c['n_fluid'].values[j, k]):,} particles " \
+                    f"(error {float(c['error'].values[j, k]):.3g})"
+            cheap_w = f"{float(w.values[j, k]):.2f}"
+        else:
+            cheap, cheap_w = "none in this sweep", ""
+        e = c["error"].where(c["status"] == "completed")
+        j, k = np.unravel_index(int(np.nanargmin(e.values)), e.shape)
+        best = f"{c['solver'].values[j]} at {int(c['n_fluid'].values[j, k]):,} ({float(e.values[j, k]):.3g})"
+        dom, tot = dominance(rows, str(sc))
+        out.append(f"| {sc} | {str(c['target_name'].values)} ≤ {tgt:g} | {cheap} | {cheap_w} | {best} | {dom} of {tot} |")
+    if "size" in ds.coords:
+        out += ["", "| fluid particles | total (with walls) | ns / particle-step | particle-steps/s | × naive | peak B / particle |",
+                "|---:|---:|---:|---:|---:|---:|"]
+        for i in range(ds.sizes["size"]):
+            out.append(f"| {int(ds['size'].values[i]):,} | {int(ds['scaling_n_total'].values[i]):,} | "
+                       f"{float(ds['scaling_ns_per_particle_step'].values[i]):.0f} | "
+                       f"{float(ds['scaling_particle_steps_per_s'].values[i]):.3g} | "
+                       f"{float(ds['scaling_speedup_vs_naive'].values[i]):.3g} | "
+                       f"{float(ds['scaling_bytes_per_particle'].values[i]):.0f} |")
+    if "naive_size" in ds.coords:
+        out += ["", "naive O(N²) numpy loop (particle-steps/s): " + ", ".join(
+            f"N = {int(n):,}: {float(r):.3g}" for n, r in zip(ds["naive_size"].values,
+                                                               ds["naive_particle_steps_per_s"].values))]
+    return "\n".join(out)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("outputs/bench"))
+    ap.add_argument("--quick", action="store_true", help="a tiny ladder (taylor_green, 2 sizes, 2 solvers)")
+    ap.add_argument("--collect", type=Path, default=None, help="collect an existing sweep folder only")
+    ap.add_argument("--skip-scaling", action="store_true")
+    ap.add_argument("--steps", type=int, default=20, help="steps per size of the scaling run")
+    ap.add_argument("--scaling-case", type=int, default=None, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.scaling_case is not None:
+        print(json.dumps(scaling_case(args.scaling_case, args.steps)))
+        return 0
+    args.out.mkdir(parents=True, exist_ok=True)
+    sweep = args.collect or run_sweep(args.out, QUICK if args.quick else ())
+    scaling, naive = [], []
+    if not args.skip_scaling:
+        scaling = run_scaling((500, 2000) if args.quick else SCALING, args.steps)
+        naive = [naive_case(n) for n in ((500,) if args.quick else NAIVE)]
+        for r in naive:
+            print(json.dumps({"naive": r}), flush=True)
+    rows = collect_cases(sweep)
+    if not rows:
+        print(f"sphsweep.bench.work_precision: error: no cases under {sweep}", file=sys.stderr)
+        return 1
+    from ..io.dataset import write_atomic
+
+    ds = to_dataset(rows, scaling, naive, " ".join(["python -m sphsweep.bench.work_precision", *(argv or sys.argv[1:])]))
+    write_atomic(ds, args.out / "work_precision.nc")
+    figs = [figure(ds, args.out / "work_precision.png"), scaling_figure(ds, args.out / "scaling.png")]
+    md = table(ds, rows)
+    (args.out / "work_precision.md").write_text(md + "\n")
+    print(md)
+    print(f"\nwork-precision: {args.out / 'work_precision.nc'}, {args.out / 'work_precision.md'}, "
+          + ", ".join(str(f) for f in figs if f))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
