@@ -142,11 +142,22 @@ def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
         if "error_name" in ds.attrs:
             ds = ds.assign(error_name=xr.Variable((), str(ds.attrs["error_name"])))
         ds.attrs = {}
-        ds = ds.expand_dims({k: [coords.get(k, "")] for k in keys})
         combined.append(ds)
-    # Each case is one point of the (scenario, viscosity, …) grid, so a merge with an outer join
-    # places it; combine_by_coords would also try to concatenate along time, which differs in length.
-    sweep = xr.merge(combined, join="outer", compat="no_conflicts", combine_attrs="drop")
+    # Each case is one point of the (scenario, viscosity, …) grid. The cases are stacked along a
+    # `case` dimension (aligning only time, particle and the probes, outer join) and the stack is
+    # then unstacked onto the grid once: memory grows with the grid, not with its square, as an
+    # xr.merge of cases each expanded onto the grid did (216 cases: 5.2 GB).
+    stack = xr.concat(combined, dim="case", join="outer", data_vars="all", coords="minimal",
+                      compat="override", combine_attrs="override")
+    stack = stack.assign_coords({k: ("case", [coords.get(k, "") for _, coords in parts]) for k in keys})
+    sweep = stack.set_index(case=keys).unstack("case")
+    sweep = sweep.transpose(*keys, ...)
+    # The stacking keeps values, not every variable's units and long_name: take them from the cases.
+    for name in list(sweep.variables):
+        for ds in combined:
+            if name in ds.variables:
+                sweep.variables[name].attrs.update(ds.variables[name].attrs)
+                break
     for k in ("status", "reason", "case_dir", "error_name"):
         if k in sweep:
             sweep[k] = sweep[k].fillna("").astype(str)
