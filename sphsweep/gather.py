@@ -46,17 +46,28 @@ def gather_and_report(sweep_dir: Path, expect_divergence: bool | None = None) ->
     except FileNotFoundError as e:
         print(f"sphsweep.gather: error: {e}", file=sys.stderr)
         return 2
-    figures = [plots.snapshots_grid(sweep, sweep_dir / "fig1_snapshots.png"),
-               plots.kinetic_energy(sweep, sweep_dir / "kinetic_energy.png"),
-               plots.dam_front(sweep, sweep_dir / "dam_front.png")]
-    figures += plots.validation_figures(sweep, sweep_dir)
+    figures = []
+    drawers = [lambda: plots.snapshots_grid(sweep, sweep_dir / "fig1_snapshots.png"),
+               lambda: plots.kinetic_energy(sweep, sweep_dir / "kinetic_energy.png"),
+               lambda: plots.dam_front(sweep, sweep_dir / "dam_front.png"),
+               lambda: plots.validation_figures(sweep, sweep_dir)]
+    for draw in drawers:
+        # A figure that cannot be drawn (a sweep written by an older version, say) costs that
+        # figure, never the summary or the exit code.
+        try:
+            made = draw()
+        except Exception as e:  # noqa: BLE001
+            print(f"sphsweep.gather: warning: a figure failed: {type(e).__name__}: {e}", file=sys.stderr)
+            continue
+        figures += made if isinstance(made, list) else [made]
     table, bad = summary_table(sweep)
     print(table)
     print(f"\nsweep: {sweep_dir / 'sweep.nc'}")
     for f in figures:
         if f is not None:
             print(f"figure: {f}")
-    print(f"recordings: {sweep_dir}/**/particles.rrd  (open one with: rerun <file>)")
+    if next(sweep_dir.rglob("particles.rrd"), None) is not None:
+        print(f"recordings: {sweep_dir}/**/particles.rrd  (open one with: rerun <file>)")
     if expect_divergence is None:
         from .stability import expects_divergence
 

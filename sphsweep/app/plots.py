@@ -199,7 +199,7 @@ def validation_figures(sweep, folder: Path) -> list[Path]:
             ke = c["kinetic_energy"].dropna("time")
             if ke.size == 0:
                 continue
-            t = c["t_scaled"].sel(time=ke["time"]).values
+            t = c["t_scaled"].sel(time=ke["time"]).values if "t_scaled" in c else ke["time"].values
             ax.semilogy(t, ke.values / ke.values[0], label=label)
             if not drawn:
                 exact = ke.values / ke.values[0] / (1 + c["ke_ratio_error"].sel(time=ke["time"]).values)
@@ -219,7 +219,8 @@ def validation_figures(sweep, folder: Path) -> list[Path]:
             prof = c["velocity_profile"].dropna("time", how="all")
             if prof.sizes.get("time", 0) == 0:
                 continue
-            ts = c["t_scaled"].sel(time=prof["time"]).values
+            ts = (c["t_scaled"].sel(time=prof["time"]).values if "t_scaled" in c
+                  else prof["time"].values / float(prof["time"].values[-1]))
             umax = np.nanmax(c["velocity_profile_exact"].sel(time=prof["time"]).isel(time=-1).values)
             if np.nanmax(prof.values) > 1.3 * umax:
                 off.append(label)
