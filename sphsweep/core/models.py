@@ -56,7 +56,11 @@ class Model:
     # surface (taylor_green) keeps p > 0 with it, against the tensile instability that negative
     # pressure causes (Morris et al. 1997; Adami et al. 2013). With a free surface it must be 0.
     background_pressure: float = 0.0
-    wall_repulsion: float = 0.05  # K / c0² of the wall contact force (forces.py)
+    # K / c0² of the wall contact force (forces.py). 0.05 let a splash of the Fig. 1 multi_stream
+    # (500 particles, μ = 0.25, Wendland kernel, whose gradient vanishes at r → 0) through the
+    # right wall at t = 0.87 s; 0.1 holds it (measured). It acts only closer than dx to a wall
+    # particle, so fluid at rest (dx from the first wall row) does not feel it.
+    wall_repulsion: float = 0.1
     av_alpha: float = 0.02  # Monaghan 1992 artificial viscosity, against impact splashes
     delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
     no_slip: bool = True

@@ -40,7 +40,7 @@ def run(scene, model="wcsph", mu=None, model_changes=None, **kw):
 
 def test_hydrostatic_small():
     # 10 × 10 particles, gravity eased in over 0.5 √(L/g): the gauge pressure (averaged over the
-    # last quarter) within 2.8 % of ρ0 g H (measured 2.77 %; 1.06 % at 20 × 20 and 40 × 40, the
+    # last quarter) within 2.8 % of ρ0 g H (measured 2.78 %; 1.14 % and 1.12 % at 20 × 20 and 40 × 40, the
     # ladder). 4 % fails a lost wall correction (the pressure near the floor then falls by ~10 %)
     # or a gradient normalisation as poor as spiky's (5–8 %).
     case, recs, s = run("hydrostatic", n_particles=100, ramp=0.5, duration=2.0)
@@ -97,7 +97,7 @@ def test_martin_moyce_5000():
 
 @pytest.mark.validation
 def test_hydrostatic_1600():
-    # 40 × 40: measured 1.06 % (target 1 %); 1.5 % holds it.
+    # 40 × 40: measured 1.12 % (target 1 %); 1.5 % holds it.
     case, recs, s = run("hydrostatic", n_particles=1600)
     assert s["hydrostatic_error_max"] < 0.015
 
