@@ -40,7 +40,6 @@ VARIABLES = {
     "ke_ratio_error": ("relative error of KE/KE(0) against exp(2bt)", "1"),
     "umax_error": ("relative error of max|u| against U exp(bt)", "1"),
     "velocity_l1_error": ("mean |u - u_exact| over the mean |u_exact|", "1"),
-    "umax": ("maximum fluid speed (Taylor-Green)", "m s-1"),
     "t_scaled": ("time in the scene's own unit (L/U for taylor_green, L^2/nu for poiseuille)", "1"),
     "velocity_profile": ("SPH-interpolated x velocity, averaged along x", "m s-1", "profile_y"),
     "velocity_profile_exact": ("start-up series solution u(y, t)", "m s-1", "profile_y"),
@@ -168,5 +167,5 @@ def sample(solver, case) -> dict:
     if "pool_height" in case.diagnostics:
         out.update(pool_height=float(st.x[f, 1].max() + 0.5 * dx) if rho.size else 0.0)
     if case.measure is not None:
-        out.update(case.measure(solver, case))
+        out.update(case.measure(solver, case, out))
     return out

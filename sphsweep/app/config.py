@@ -86,7 +86,6 @@ class ModelConfig:
     c0_factor: Optional[float] = None
     gamma: Optional[float] = None
     clamp_pressure: Optional[bool] = None
-    background_pressure: Optional[float] = None
     av_alpha: Optional[float] = None
     delta: Optional[float] = None
     no_slip: Optional[bool] = None
@@ -117,7 +116,7 @@ class ModelConfig:
             positive(f"model.{k}", getattr(self, k), allow_none=True)
         if self.h_over_dx is not None and not 1.0 <= self.h_over_dx <= 5.0:
             raise ConfigError("model.h_over_dx", self.h_over_dx, "1 to 5 spacings")
-        for k in ("av_alpha", "background_pressure", "delta", "wall_damp", "floor_damp", "v_max", "velocity_damp",
+        for k in ("av_alpha", "delta", "wall_damp", "floor_damp", "v_max", "velocity_damp",
                   "guard_density"):
             at_least(f"model.{k}", getattr(self, k), 0.0, allow_none=True)
         at_least("model.reorder_every", self.reorder_every, 0, allow_none=True)

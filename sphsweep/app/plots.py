@@ -146,8 +146,7 @@ def _scene_cases(sweep, scene: str):
         return []
     out = []
     for sel, case in _cases(sweep.sel(scenario=[scene])):
-        case = case.squeeze(drop=True) if hasattr(case, "squeeze") else case
-        out.append((_label(sel), case))
+        out.append((_label(sel), case.squeeze(drop=True)))
     return out
 
 

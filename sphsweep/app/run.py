@@ -14,6 +14,7 @@ import numba
 import numpy as np
 
 from .. import __version__
+from ..core.jit import source_hash
 from ..core.solver import Solver
 from ..diagnostics import sample
 from ..io.dataset import case_dataset, write_atomic
@@ -120,18 +121,11 @@ def previous_result(out_dir: Path, config_yaml: str, case_name: str) -> CaseResu
         return None
     # The same config run by other physics (an edited core, a changed model default) is not the
     # same case: the core's source hash (the one that keys numba's cache) must match too.
-    if attrs.get("core_source") != core_source():
+    if attrs.get("core_source") != source_hash():
         return None
     return CaseResult(case_name, str(attrs["status"]), str(attrs.get("reason", "")),
                       float(attrs.get("t_end_reached", math.nan)), int(attrs.get("steps", 0)),
                       float(attrs.get("wall_s", math.nan)), ke)
-
-
-def core_source() -> str:
-    """A hash of sphsweep/core's sources and numba's version (core/jit.py)."""
-    from ..core.jit import _source_hash
-
-    return _source_hash()
 
 
 def strip_switches(config_yaml: str) -> str:
@@ -259,7 +253,7 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
         particle_steps=solver.particle_steps if solver is not None else 0,
         scenario=run.scene, model=run.model.name, viscosity=run.viscosity,
         sweep_coords=json.dumps(sweep_coords), case_dir=str(out_dir), config=config_yaml,
-        versions=json.dumps(versions()), git_revision=git_revision(), core_source=core_source(),
+        versions=json.dumps(versions()), git_revision=git_revision(), core_source=source_hash(),
         threads=run.threads,
     )
     if solver is not None and case.summarize is not None and records:

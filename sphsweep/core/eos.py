@@ -36,7 +36,6 @@ def pressure(rho, prm):
         p = prm.c0 * prm.c0 * prm.rho0 / prm.gamma * (rg - 1.0)
     else:
         p = prm.k_gas * (rho - prm.rho0)
-    p += prm.p_background
     if prm.clamp_pressure and p < 0.0:
         p = 0.0
     return p
@@ -45,7 +44,6 @@ def pressure(rho, prm):
 @jit
 def density(p, prm):
     """The inverse ρ(p) (kg/m³), used for wall particles whose pressure is extrapolated."""
-    p = p - prm.p_background
     if prm.eos == TAIT:
         base = 1.0 + prm.gamma * p / (prm.c0 * prm.c0 * prm.rho0)
         # Beyond −c0²ρ0/γ Tait has no density; such tension is unphysical anyway.
@@ -72,6 +70,15 @@ def update_pressure(rho, p, kind, active, prm):
             p[i] = pressure(rho[i], prm)
 
 
+def density_np(p, prm):
+    """The slow numpy twin of `density`: ρ (kg/m³) for pressures p (Pa), for setting up states."""
+    p = np.asarray(p, dtype=float)
+    if prm.eos == TAIT:
+        base = np.maximum(1.0 + prm.gamma * p / (prm.c0**2 * prm.rho0), 1e-3)
+        return prm.rho0 * base ** (1.0 / prm.gamma)
+    return np.maximum(prm.rho0 + p / prm.k_gas, 1e-3 * prm.rho0)
+
+
 def pressure_np(rho, prm):
     """The slow numpy twin of `pressure`, for tests."""
     rho = np.asarray(rho, dtype=float)
@@ -79,5 +86,4 @@ def pressure_np(rho, prm):
         p = prm.c0**2 * prm.rho0 / prm.gamma * ((rho / prm.rho0) ** prm.gamma - 1.0)
     else:
         p = prm.k_gas * (rho - prm.rho0)
-    p = p + prm.p_background
     return np.maximum(p, 0.0) if prm.clamp_pressure else p

@@ -114,7 +114,6 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic, 
         two_mu = 2.0 * prm.mu
         delta_coef = prm.delta * h * prm.c0
         av_coef = prm.av_alpha * prm.c0 * hs
-        eta2_s = 0.01 * hs * hs
         rep_k = prm.wall_repulsion * prm.c0 * prm.c0 / prm.dx
         inv_dx = 1.0 / prm.dx
         lx = g.lx
@@ -225,7 +224,7 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic, 
                         if av:
                             vdx = vxc * dx + vyc * dy
                             vdn = vdx if vdx < 0.0 else 0.0
-                            fp += mj * av_coef * vdn / ((r2s + eta2_s) * 0.5 * (rhoi + rhs[kk]))
+                            fp += mj * av_coef * vdn / ((r2s + eta2) * 0.5 * (rhoi + rhs[kk]))
                         ax += fp * gwx
                         ay += fp * gwy
                         if visc != 0:
@@ -287,7 +286,6 @@ def fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
     rep_k = prm.wall_repulsion * prm.c0 * prm.c0 / prm.dx
     rep_r2 = prm.dx * prm.dx
     av_coef = prm.av_alpha * prm.c0 * hs
-    eta2_s = 0.01 * hs * hs
     # Per-particle factors computed once, so the pair loop multiplies instead of dividing.
     n = x.shape[0]
     irho = np.empty(n)
@@ -359,7 +357,7 @@ def fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
                         else:
                             vdx = (vxi - v[j, 0]) * dx + (vyi - v[j, 1]) * dy
                         if vdx < 0.0:
-                            pij = -av_coef * vdx / ((r2 + eta2_s) * 0.5 * (rhoi + rho[j]))
+                            pij = -av_coef * vdx / ((r2 + eta2) * 0.5 * (rhoi + rho[j]))
                             ax -= mj * pij * gwx
                             ay -= mj * pij * gwy
                     # x_ij · ∇W_ij = gw r²

@@ -15,6 +15,7 @@ Decided once, here:
   (``numba.set_num_threads``), chosen by the caller.
 """
 
+import functools
 import hashlib
 import os
 from pathlib import Path
@@ -24,7 +25,10 @@ import numba
 FASTMATH = frozenset({"nsz", "arcp", "contract", "afn", "reassoc"})
 
 
-def _source_hash() -> str:
+@functools.lru_cache(maxsize=1)
+def source_hash() -> str:
+    """A hash of numba's version and this package's sources: it keys the cache folder, and the
+    app compares it before reusing a finished case's results."""
     digest = hashlib.sha256(numba.__version__.encode())
     for path in sorted(Path(__file__).parent.glob("*.py")):
         digest.update(path.name.encode())
@@ -35,7 +39,7 @@ def _source_hash() -> str:
 def _cache_dir() -> str:
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "sphsweep")
-    return os.path.join(base, "core-" + _source_hash())
+    return os.path.join(base, "core-" + source_hash())
 
 
 CACHE_DIR = _cache_dir()

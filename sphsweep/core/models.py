@@ -52,10 +52,6 @@ class Model:
     c0_factor: float = 10.0  # Tait c0 = c0_factor × the scene's largest expected speed
     gamma: float = 7.0
     clamp_pressure: bool = True  # against tensile clumping at fronts and free surfaces
-    # Added to the EOS, in units of ρ0 × (the scene's expected speed)²: a flow without a free
-    # surface (taylor_green) keeps p > 0 with it, against the tensile instability that negative
-    # pressure causes (Morris et al. 1997; Adami et al. 2013). With a free surface it must be 0.
-    background_pressure: float = 0.0
     # K / c0² of the wall contact force (forces.py). 0.05 let a splash of the Fig. 1 multi_stream
     # (500 particles, μ = 0.25, Wendland kernel, whose gradient vanishes at r → 0) through the
     # right wall at t = 0.87 s; 0.1 holds it (measured). It acts only closer than dx to a wall
@@ -177,7 +173,6 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         ramp_time=float(ramp_time),
         eos=code(EOS, "eos", model.eos), k_gas=model.gas_k, c0=c, gamma=model.gamma,
         clamp_pressure=model.clamp_pressure,
-        p_background=model.background_pressure * model.rho0 * expected_speed**2,
         pressure_form=code(PRESSURE_FORMS, "pressure", model.pressure),
         viscosity_form=code(VISCOSITY_FORMS, "viscosity_form", model.viscosity) if mu > 0 else 0,
         mu=float(mu),

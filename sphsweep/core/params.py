@@ -54,7 +54,6 @@ class Params(NamedTuple):
     c0: float  # Tait sound speed (m/s)
     gamma: float  # Tait exponent
     clamp_pressure: bool  # p ≥ 0
-    p_background: float  # background pressure added to the EOS (Pa); closed flows only
     pressure_form: int
     viscosity_form: int
     mu: float  # dynamic viscosity (Pa·s); 0 skips the viscous term

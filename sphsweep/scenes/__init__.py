@@ -37,7 +37,7 @@ SCENES: dict[str, Scene] = {
                           "dam break against Martin & Moyce (1952)", martin_moyce.default_viscosity,
                           True),
     "hydrostatic": Scene("hydrostatic", hydrostatic.build, hydrostatic.DEFAULTS,
-                         "tank at rest against rho0 g (H - y)", hydrostatic.default_viscosity, True),
+                         "tank at rest against rho0 g (H - y)", validation=True),
     "taylor_green": Scene("taylor_green", taylor_green.build, taylor_green.DEFAULTS,
                           "periodic decaying vortex against the exact solution",
                           taylor_green.default_viscosity, True),

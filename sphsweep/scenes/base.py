@@ -11,6 +11,7 @@ from typing import Callable, Optional
 
 import numpy as np
 
+from ..core.eos import density_np
 from ..core.kernels import get_kernel, lattice_mass
 from ..core.models import Model, params
 from ..core.params import Params
@@ -35,7 +36,8 @@ class Case:
     info: dict = field(default_factory=dict)
     diagnostics: tuple = ()
     walls: list = field(default_factory=list)  # wall segments ((x0, y0), (x1, y1)) for drawing
-    # Validation scenes: error measures at each output (solver, case) -> {name: value or array},
+    # Validation scenes: error measures at each output (solver, case, the diagnostics sampled so
+    # far) -> {name: value or array},
     # and scalar summaries at the end (times (T,), records [dict]) -> {name: value}; their names
     # and units are in diagnostics.VARIABLES and diagnostics.SUMMARIES.
     measure: Optional[Callable] = None
@@ -114,10 +116,7 @@ def hydrostatic_density(model: Model, prm: Params, depth: np.ndarray) -> np.ndar
     Starting a continuity-density run at rest density would drop the whole column by its own
     compression first; the summation form recomputes ρ and ignores this.
     """
-    p = model.rho0 * model.gravity * np.maximum(depth, 0.0)
-    if model.eos == "tait":
-        return model.rho0 * (1.0 + model.gamma * p / (prm.c0**2 * model.rho0)) ** (1.0 / model.gamma)
-    return model.rho0 + p / model.gas_k
+    return density_np(model.rho0 * model.gravity * np.maximum(depth, 0.0), prm)
 
 
 def tank_case(scene: str, model: Model, mu: float, *, dx: float, width: float, wall_height: float,

@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from ..core.integrators import gravity_at
 from ..core.models import Model
 from ..diagnostics import sph_interpolate
 from .base import Case, lattice, spacing_for, tank_case
@@ -29,11 +30,6 @@ from .base import Case, lattice, spacing_for, tank_case
 DEFAULTS = dict(n_particles=400, spacing=None, depth=0.5, tank_width=0.5, ramp=1.0,
                 duration=4.0, output_every=0.05)
 PROBE_DEPTHS = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9])  # / H
-
-
-def default_viscosity(model: Model, **_) -> float:
-    """μ: 0.25 in the model's units, as the Fig. 1 scenes (it only damps the settling)."""
-    return 0.25
 
 
 def build(model: Model, mu: float, *, n_particles=400, spacing=None, depth=0.5, tank_width=0.5,
@@ -54,23 +50,17 @@ def build(model: Model, mu: float, *, n_particles=400, spacing=None, depth=0.5, 
     case.params = case.params._replace(ramp_time=ramp * ts)
     probes = np.stack([np.full(PROBE_DEPTHS.size, 0.5 * W), H * (1.0 - PROBE_DEPTHS)], 1)
     case.coords = {"probe_depth": (PROBE_DEPTHS, "probe depth below the initial surface over H", "1")}
-    case.measure = lambda solver, c: measure(solver, c, probes)
+    case.measure = lambda solver, c, out: measure(solver, c, probes)
     case.summarize = summarize
     return case
-
-
-def gravity_now(case: Case, t: float) -> float:
-    """|g(t)| (m/s²): the eased gravity the solver applies (core.integrators.gravity_at)."""
-    tr = case.params.ramp_time
-    f = 0.5 * (math.sin((t / tr - 0.5) * math.pi) + 1.0) if tr > 0 and t < tr else 1.0
-    return f * case.info["g"]
 
 
 def measure(solver, case: Case, probes: np.ndarray) -> dict:
     st = solver.state
     H, rho0, g = case.info["depth"], case.info["rho0"], case.info["g"]
     p = sph_interpolate(st, probes, st.p, case.params.h)
-    exact = rho0 * gravity_now(case, solver.t) * (H - probes[:, 1])
+    # |g(t)|: the eased gravity the solver applies.
+    exact = rho0 * math.hypot(*gravity_at(case.params, solver.t)) * (H - probes[:, 1])
     err = np.abs(p - exact) / (rho0 * g * H)
     return dict(pressure_probe=p, pressure_exact=exact,
                 hydrostatic_error_max=float(np.nanmax(err)) if np.isfinite(err).any() else math.nan,

@@ -72,13 +72,10 @@ def build(model: Model, mu: float, *, n_particles=2000, spacing=None, column_wid
     return case
 
 
-def measure(solver, case: Case) -> dict:
-    """front_error at this output; it needs the front from diagnostics.sample (computed before)."""
-    from ..diagnostics import front_position
-
-    a = case.info["column_width"]
-    z = front_position(solver.state, case.domain.xmin, case.info["dx"]) / a
-    T = solver.t * case.info["front_scale"]
+def measure(solver, case: Case, out: dict) -> dict:
+    """front_error at this output, from the front diagnostics.sample has computed (out)."""
+    z = out["front_z_over_a"]
+    T = out["t_nondim"]
     data = reference()
     if not (data[0, 0] <= T <= data[-1, 0]) or at_far_wall(z, case):
         return dict(front_error=math.nan)

@@ -90,7 +90,7 @@ def build(model: Model, mu: float, *, n_particles=400, spacing=None, reynolds=1.
     xs = (np.arange(8) + 0.5) * L / 8
     probes = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)  # row-major: y outer, x inner
     case.coords = {"profile_y": (PROFILE_Y, "probe height over the channel width, y/L", "1")}
-    case.measure = lambda solver, c: measure(solver, c, probes, ys)
+    case.measure = lambda solver, c, out: measure(solver, c, probes, ys)
     case.summarize = summarize
     return case
 

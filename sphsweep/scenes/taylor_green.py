@@ -26,6 +26,7 @@ import math
 
 import numpy as np
 
+from ..core.eos import density_np
 from ..core.models import Model, params
 from ..core.state import FLUID, Domain, Particles
 from .base import Case, block, spacing_for
@@ -65,13 +66,14 @@ def build(model: Model, mu: float, *, n_particles=2500, spacing=None, reynolds=1
     # No gravity and no emitters: the energy guard's budget is the starting kinetic energy.
     k = 2.0 * math.pi / L
     p0 = -0.25 * model.rho0 * U * U * (np.cos(2 * k * x[:, 0]) + np.cos(2 * k * x[:, 1]))
-    rho = density_for_pressure(closed, prm, p0)
+    rho = density_np(p0, prm)
     parts = block(x, FLUID, rho, 0.0, v=exact_velocity(x, 0.0, U, L, b))
     parts.mass[:] = rho * dx * dx
     parts = Particles.concatenate(parts)
     t_unit = L / U
     info = dict(L=L, g=model.gravity, dx=dx, h=prm.h, c0=prm.c0, rho0=model.rho0, mu=mu,
-                mass=float(parts.mass.mean()), expected_speed=U, speed=U, reynolds=U * L / nu if nu > 0 else math.inf,
+                mass=float(parts.mass.mean()),
+                ke0=0.5 * float((parts.mass * (parts.v**2).sum(1)).sum()), expected_speed=U, speed=U, reynolds=U * L / nu if nu > 0 else math.inf,
                 decay_b=b, time_scale=t_unit, n_fluid=int(x.shape[0]), n_wall=0,
                 scene_changes="clamp_pressure=False (closed flow, no free surface)")
     case = Case("taylor_green", parts, domain, prm, np.zeros((0, 10)), duration * t_unit,
@@ -82,28 +84,18 @@ def build(model: Model, mu: float, *, n_particles=2500, spacing=None, reynolds=1
     return case
 
 
-def density_for_pressure(model: Model, prm, p: np.ndarray) -> np.ndarray:
-    """ρ (kg/m³) with the model's EOS giving pressure p; the summation form recomputes it anyway."""
-    if model.eos == "tait":
-        return model.rho0 * (1.0 + model.gamma * p / (prm.c0**2 * model.rho0)) ** (1.0 / model.gamma)
-    return model.rho0 + p / model.gas_k
-
-
-def measure(solver, case: Case) -> dict:
+def measure(solver, case: Case, out: dict) -> dict:
+    """The errors at this output; out holds diagnostics.sample's (kinetic_energy, max_speed)."""
     st = solver.state
     f = st.fluid
     info = case.info
     U, L, b = info["speed"], info["L"], info["decay_b"]
-    u = st.v[f]
     ue = exact_velocity(st.x[f], solver.t, U, L, b)
-    ke = 0.5 * float((st.mass[f] * (u * u).sum(1)).sum())
-    if "ke0" not in info:
-        info["ke0"] = ke
-    umax = float(np.sqrt((u * u).sum(1)).max())
     decay = math.exp(b * solver.t)
-    l1 = float(np.linalg.norm(u - ue, axis=1).mean() / np.linalg.norm(ue, axis=1).mean())
-    return dict(ke_ratio_error=ke / info["ke0"] / decay**2 - 1.0, umax_error=umax / (U * decay) - 1.0,
-                velocity_l1_error=l1, umax=umax, t_scaled=solver.t / info["time_scale"])
+    l1 = float(np.linalg.norm(st.v[f] - ue, axis=1).mean() / np.linalg.norm(ue, axis=1).mean())
+    return dict(ke_ratio_error=out["kinetic_energy"] / info["ke0"] / decay**2 - 1.0,
+                umax_error=out["max_speed"] / (U * decay) - 1.0,
+                velocity_l1_error=l1, t_scaled=solver.t / info["time_scale"])
 
 
 def decay_rate(t: np.ndarray, y: np.ndarray) -> float:
@@ -118,7 +110,7 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
     t = np.asarray(times) / case.info["time_scale"]  # in L/U
     b = case.info["decay_b"] * case.info["time_scale"]  # in U/L
     ke = np.array([r["kinetic_energy"] for r in records])
-    um = np.array([r["umax"] for r in records])
+    um = np.array([r["max_speed"] for r in records])
     out = dict(ke_decay_rate=decay_rate(t, ke), ke_decay_rate_exact=-2.0 * b,
                umax_decay_rate=decay_rate(t, um), umax_decay_rate_exact=-b)
     out["ke_decay_rate_error"] = abs(out["ke_decay_rate"] / out["ke_decay_rate_exact"] - 1.0)

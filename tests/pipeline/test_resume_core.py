@@ -3,7 +3,8 @@
 import numpy as np
 import xarray as xr
 
-from sphsweep.app.run import core_source, previous_result
+from sphsweep.app.run import previous_result
+from sphsweep.core.jit import source_hash as core_source
 
 
 def write(path, core):
