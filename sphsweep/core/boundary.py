@@ -24,7 +24,7 @@ import numba
 
 from .eos import density
 from .jit import jit, pjit
-from .neighbours import row_ranges, separation, stencil_row
+from .neighbours import cell_coords, row_ranges, separation, stencil_row
 from .params import KERNEL_SHAPES
 from .state import FLUID, WALL
 
@@ -48,8 +48,7 @@ def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
         if kind[i] != WALL:
             continue
         c = cell_of[i]
-        cx = c % g.ncx
-        cy = c // g.ncx
+        cx, cy = cell_coords(c, g)
         xi = x[i, 0]
         yi = x[i, 1]
         sw = 0.0

@@ -34,7 +34,7 @@ import numba
 import numpy as np
 
 from .jit import jit, pjit
-from .neighbours import row_ranges, separation, stencil_row
+from .neighbours import cell_coords, row_ranges, separation, stencil_row
 from .params import DENSITY_FORMS, KERNEL_SHAPES, PRESSURE_FORMS, VISCOSITY_FORMS
 from .state import FLUID
 
@@ -58,8 +58,7 @@ def density_summation(pa, g, cell_start, order, cell_of, n_grid, prm):
         if kind[i] != FLUID:
             continue
         c = cell_of[i]
-        cx = c % g.ncx
-        cy = c // g.ncx
+        cx, cy = cell_coords(c, g)
         xi = x[i, 0]
         yi = x[i, 1]
         acc = 0.0
@@ -165,8 +164,7 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic, 
             k = fluid_k[q_]
             i = order[k]
             c = cell_of[i]
-            cx = c % g.ncx
-            cy = c // g.ncx
+            cx, cy = cell_coords(c, g)
             xi = xs[k]
             yi = ys[k]
             vxi = vxs[k]
@@ -185,14 +183,34 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic, 
                 if ry < 0:
                     continue
                 s0, e0, s1, e1 = row_ranges(cell_start, g, ry, cx)
+                if not periodic:
+                    # Round the row up to whole vectors of 4, so the loop has no scalar remainder.
+                    # The extra particles lie further along the same grid row, beyond the stencil,
+                    # so more than h away (weight 0); never past the row's end, where the next
+                    # row, also in the stencil, begins.
+                    e0 = min(s0 + ((e0 - s0 + 3) // 4) * 4, cell_start[(ry + 1) * g.ncx])
                 # A closed x axis has one range per row (e1 = s1 = 0); a loop over both ranges
                 # would keep LLVM from vectorising the inner loop.
                 for part in range(2 if periodic else 1):
                     s = s0 if part == 0 else s1
                     e = e0 if part == 0 else e1
-                    for kk in range(s, e):
-                        dx = xi - xs[kk]
-                        dy = yi - ys[kk]
+                    # Views of the row, indexed from 0: numba wraps negative indices, and only an
+                    # index LLVM can prove non-negative lets it load 4 neighbours at once instead
+                    # of gathering them one by one (2x on this loop, measured).
+                    xs_ = xs[s:e]
+                    ys_ = ys[s:e]
+                    vxs_ = vxs[s:e]
+                    vys_ = vys[s:e]
+                    rhs_ = rhs[s:e]
+                    ms_ = ms[s:e]
+                    prs_ = prs[s:e]
+                    pps_ = pps[s:e]
+                    irs_ = irs[s:e]
+                    vos_ = vos[s:e]
+                    fls_ = fls[s:e]
+                    for kk in range(e - s):
+                        dx = xi - xs_[kk]
+                        dy = yi - ys_[kk]
                         if periodic:
                             if g.periodic_x:
                                 dx -= lx * math.floor(dx * ilx + 0.5)
@@ -211,30 +229,30 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic, 
                             gw = inside * cg * q * q / r
                         gwx = gw * dx
                         gwy = gw * dy
-                        mj = ms[kk]
-                        fj = fls[kk]
+                        mj = ms_[kk]
+                        fj = fls_[kk]
                         if momentum:
-                            fp = -mj * (pi_rho2 + prs[kk])
+                            fp = -mj * (pi_rho2 + prs_[kk])
                         else:
-                            fp = -0.5 * mj * (pi_ + pps[kk]) * irhoi * irs[kk]
+                            fp = -0.5 * mj * (pi_ + pps_[kk]) * irhoi * irs_[kk]
                         # Walls are at rest for the artificial viscosity and continuity; their stored
                         # velocity is the ghost velocity of the viscous term.
-                        vxc = vxi - fj * vxs[kk]
-                        vyc = vyi - fj * vys[kk]
+                        vxc = vxi - fj * vxs_[kk]
+                        vyc = vyi - fj * vys_[kk]
                         if av:
                             vdx = vxc * dx + vyc * dy
                             vdn = vdx if vdx < 0.0 else 0.0
-                            fp += mj * av_coef * vdn / ((r2s + eta2) * 0.5 * (rhoi + rhs[kk]))
+                            fp += mj * av_coef * vdn / ((r2s + eta2) * 0.5 * (rhoi + rhs_[kk]))
                         ax += fp * gwx
                         ay += fp * gwy
                         if visc != 0:
-                            vx = vxi - vxs[kk]
-                            vy = vyi - vys[kk]
+                            vx = vxi - vxs_[kk]
+                            vy = vyi - vys_[kk]
                             if morris:
                                 # x_ij · ∇W_ij = gw r²
-                                fv = mj * two_mu * gw * r2 * irhoi * irs[kk] / (r2s + eta2)
+                                fv = mj * two_mu * gw * r2 * irhoi * irs_[kk] / (r2s + eta2)
                             else:
-                                fv = -mu * mj * cl * inside * q * irhoi * irs[kk]
+                                fv = -mu * mj * cl * inside * q * irhoi * irs_[kk]
                             ax += fv * vx
                             ay += fv * vy
                         if rep:
@@ -244,9 +262,9 @@ def make_fluid_forces(momentum, visc, av, rep, continuity, diffusion, periodic, 
                             ax += frep * dx
                             ay += frep * dy
                         if continuity:
-                            div += vos[kk] * (vxc * gwx + vyc * gwy)
+                            div += vos_[kk] * (vxc * gwx + vyc * gwy)
                             if diffusion:
-                                dif += fj * vos[kk] * (-2.0 * (rhs[kk] - rhoi) / (r2s + eta2)) * gw * r2
+                                dif += fj * vos_[kk] * (-2.0 * (rhs_[kk] - rhoi) / (r2s + eta2)) * gw * r2
                         cnt += inside
             a[i, 0] = ax + gx
             a[i, 1] = ay + gy
@@ -302,8 +320,7 @@ def fluid_forces_generic(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
         if kind[i] != FLUID:
             continue
         c = cell_of[i]
-        cx = c % g.ncx
-        cy = c // g.ncx
+        cx, cy = cell_coords(c, g)
         xi = x[i, 0]
         yi = x[i, 1]
         vxi = v[i, 0]
