@@ -14,11 +14,13 @@ With the continuity form, ρ is integrated beside V (ρ += dt/2 dρ/dt at each k
 
 import math
 
+import numba
+
 from .boundary import clamp_damp, wall_pressure, wrap_periodic
 from .emitters import emit
 from .eos import update_pressure
 from .forces import density_summation, fluid_forces
-from .jit import jit
+from .jit import jit, pjit
 from .neighbours import build_grid
 from .params import BOUNDARIES, DENSITY_FORMS
 from .state import FLUID
@@ -62,16 +64,12 @@ def evaluate(pa, g, cell_start, order, cell_of, prm, gx, gy, body):
     return n_grid
 
 
-@jit
-def kick(pa, dt, prm):
-    """V += dt a (and ρ += dt dρ/dt in the continuity form) for active fluid."""
-    v, a, rho, drho, kind, active = pa.v, pa.a, pa.rho, pa.drho, pa.kind, pa.active
-    cont = prm.density_form == CONTINUITY
-    # ρ is not floored at ρ0 under the pressure clamp, although spray thins to −50 %: a floor resets
-    # each particle's compression history, so pairs that separate and meet again repel earlier than
-    # they attracted, and a block dropped on the floor gained 57 % energy on impact (measured).
-    # δ-SPH diffuses the deficit away once the spray rejoins the bulk.
-    for i in range(v.shape[0]):
+@pjit
+def _kick_arrays(v, a, rho, drho, kind, active, dt, cont):
+    # Plain arrays, not the ParticleArrays tuple: numba 0.68's parfor silently dropped the ρ
+    # update when it took them from the tuple inside this loop (v was updated; measured, and
+    # tests/unit/test_integrators.py holds the kick to numpy).
+    for i in numba.prange(v.shape[0]):
         if active[i] and kind[i] == FLUID:
             v[i, 0] += dt * a[i, 0]
             v[i, 1] += dt * a[i, 1]
@@ -80,15 +78,30 @@ def kick(pa, dt, prm):
 
 
 @jit
-def drift(pa, dt, prm):
-    """X += dt V for active fluid, wrapped on periodic axes."""
-    x, v, kind, active = pa.x, pa.v, pa.kind, pa.active
-    for i in range(x.shape[0]):
+def kick(pa, dt, prm):
+    """V += dt a (and ρ += dt dρ/dt in the continuity form) for active fluid."""
+    # ρ is not floored at ρ0 under the pressure clamp, although spray thins to −50 %: a floor resets
+    # each particle's compression history, so pairs that separate and meet again repel earlier than
+    # they attracted, and a block dropped on the floor gained 57 % energy on impact (measured).
+    # δ-SPH diffuses the deficit away once the spray rejoins the bulk.
+    _kick_arrays(pa.v, pa.a, pa.rho, pa.drho, pa.kind, pa.active, dt,
+                 prm.density_form == CONTINUITY)
+
+
+@pjit
+def _drift_arrays(x, v, kind, active, dt):
+    for i in numba.prange(x.shape[0]):
         if active[i] and kind[i] == FLUID:
             x[i, 0] += dt * v[i, 0]
             x[i, 1] += dt * v[i, 1]
+
+
+@jit
+def drift(pa, dt, prm):
+    """X += dt V for active fluid, wrapped on periodic axes."""
+    _drift_arrays(pa.x, pa.v, pa.kind, pa.active, dt)
     if prm.periodic_x or prm.periodic_y:
-        wrap_periodic(x, kind, active, prm)
+        wrap_periodic(pa.x, pa.kind, pa.active, prm)
 
 
 @jit

@@ -1,23 +1,32 @@
-"""Neighbour search: a uniform cell grid (cell ≥ h) built by counting sort, with a brute-force twin.
+"""Neighbour search: a uniform cell grid built by counting sort, with a brute-force twin.
 
-Particles within h of particle i lie in its own cell or the 8 around it. Cells are numbered row by
-row (c = cy·ncx + cx), so in counting-sort order the three cells of one stencil row are one
-contiguous range, or two where a periodic axis wraps: `row_ranges` gives them, and every pair loop
-of the core walks the stencil through it (tests/unit/test_neighbours.py holds it to brute force).
+Cells are at least h tall and at least h/reach wide (reach = 2): particles within h of particle i
+lie in its own cell row or the rows just above and below, within `reach` cells to either side.
+Cells are numbered row by row (c = cy·ncx + cx), so in counting-sort order the 2·reach + 1 cells of
+one stencil row are one contiguous range, or two where a periodic axis wraps: `row_ranges` gives
+them, and every pair loop of the core walks the stencil through it (tests/unit/test_neighbours.py
+holds it to brute force). Narrow cells along the rows cut the candidates a pair loop tests from
+3 h × 3 h to 2.5 h × 3 h per particle, at no cost in loop overhead, since a row is one range anyway.
 Inactive particles are left out of the grid, so they cost nothing in any pair loop.
 """
 
 import math
 from typing import NamedTuple
 
+import numba
 import numpy as np
 
-from .jit import jit
+from .jit import jit, pjit
 from .state import Domain
 
 
+# Cells per h along x. 1 is the classic h × h grid; 2 ran the wcsph dam break at 10,000 particles
+# 5 % faster on 2 threads (5.21 M against 4.95 M particle-steps/s, medians of 5 alternating runs).
+REACH = 2
+
+
 class GridSpec(NamedTuple):
-    """Geometry of the cell grid (m); cells are at least h wide."""
+    """Geometry of the cell grid (m); cells are at least h tall and h/reach wide."""
 
     x0: float
     y0: float
@@ -29,6 +38,7 @@ class GridSpec(NamedTuple):
     periodic_y: bool
     lx: float  # period along x (m), when periodic
     ly: float
+    reach: int  # stencil half-width in cells along x
 
 
 def make_grid(domain: Domain, h: float, margin: float) -> GridSpec:
@@ -40,23 +50,23 @@ def make_grid(domain: Domain, h: float, margin: float) -> GridSpec:
     if not h > 0:
         raise ValueError(f"h: must be > 0, got {h}")
 
-    def axis(lo, hi, periodic, name):
+    def axis(lo, hi, periodic, name, split):
         if periodic:
-            n = int(math.floor((hi - lo) / h))
-            if n < 3:
+            if hi - lo < 3 * h:
                 raise ValueError(
-                    f"domain.{name}: a periodic length of {hi - lo:g} holds {n} cells of h = {h:g};"
-                    " at least 3 are needed (length ≥ 3 h)"
+                    f"domain.{name}: a periodic length of {hi - lo:g} is under 3 h = {3 * h:g};"
+                    " at least 3 h is needed"
                 )
+            n = int(math.floor((hi - lo) / (h / split)))
             return lo, (hi - lo) / n, n
         lo, hi = lo - margin, hi + margin
-        n = max(1, int(math.floor((hi - lo) / h)))
+        n = max(1, int(math.floor((hi - lo) / (h / split))))
         return lo, (hi - lo) / n, n
 
-    x0, cx, ncx = axis(domain.xmin, domain.xmax, domain.periodic_x, "x")
-    y0, cy, ncy = axis(domain.ymin, domain.ymax, domain.periodic_y, "y")
+    x0, cx, ncx = axis(domain.xmin, domain.xmax, domain.periodic_x, "x", REACH)
+    y0, cy, ncy = axis(domain.ymin, domain.ymax, domain.periodic_y, "y", 1)
     return GridSpec(x0, y0, cx, cy, ncx, ncy, domain.periodic_x, domain.periodic_y,
-                    domain.lx, domain.ly)
+                    domain.lx, domain.ly, REACH)
 
 
 class Grid:
@@ -107,32 +117,40 @@ def cell_coords(c, g):
     return c - cy * g.ncx, cy
 
 
-@jit
+@pjit
 def build_grid(x, active, g, cell_start, order, cell_of):
     """Counting sort of active particles by cell; returns how many are in the grid.
 
     cell_start (ncell + 1,) int64: particles of cell c are order[cell_start[c]:cell_start[c + 1]].
-    order (N,) int64: particle indices sorted by cell. cell_of (N,) int64: cell of each, −1 inactive.
+    order (N,) int64: particle indices sorted by cell (ascending index within a cell).
+    cell_of (N,) int64: cell of each, −1 inactive.
     """
     n = x.shape[0]
     ncell = g.ncx * g.ncy
-    cell_start[:] = 0
-    for i in range(n):
-        if not active[i]:
+    # The cell of each particle is independent work (two float divides each): threads share it.
+    for i in numba.prange(n):
+        if active[i]:
+            cx, cy = cell_index(x[i, 0], x[i, 1], g)
+            cell_of[i] = cy * g.ncx + cx
+        else:
             cell_of[i] = -1
-            continue
-        cx, cy = cell_index(x[i, 0], x[i, 1], g)
-        c = cy * g.ncx + cx
-        cell_of[i] = c
-        cell_start[c + 1] += 1
-    for c in range(ncell):
-        cell_start[c + 1] += cell_start[c]
-    cursor = cell_start[:-1].copy()
+    cell_start[:] = 0
     for i in range(n):
         c = cell_of[i]
         if c >= 0:
-            order[cursor[c]] = i
-            cursor[c] += 1
+            cell_start[c + 1] += 1
+    # Exclusive prefix sum shifted by one cell, so that the scatter below, which advances
+    # cell_start[c + 1] past each particle of c, leaves it at the end of c: no cursor array.
+    running = 0
+    for c in range(ncell):
+        count = cell_start[c + 1]
+        cell_start[c + 1] = running
+        running += count
+    for i in range(n):
+        c = cell_of[i]
+        if c >= 0:
+            order[cell_start[c + 1]] = i
+            cell_start[c + 1] += 1
     return cell_start[ncell]
 
 
@@ -140,21 +158,24 @@ def build_grid(x, active, g, cell_start, order, cell_of):
 def row_ranges(cell_start, g, ry, cx):
     """The stencil row ry around column cx as two ranges (s0, e0, s1, e1) of positions in `order`.
 
-    Without wrap the three cells cx − 1 … cx + 1 (clamped to the grid) are one contiguous range; on a
-    periodic x axis at its ends they split in two.
+    Without wrap the cells cx − reach … cx + reach (clamped to the grid) are one contiguous range; on
+    a periodic x axis near its ends they split in two (a periodic grid has at least 2·reach + 2
+    columns, so the two never overlap).
     """
     base = ry * g.ncx
+    lo = cx - g.reach
+    hi = cx + g.reach
     if not g.periodic_x:
-        lo = max(cx - 1, 0)
-        hi = min(cx + 1, g.ncx - 1)
+        lo = max(lo, 0)
+        hi = min(hi, g.ncx - 1)
         return cell_start[base + lo], cell_start[base + hi + 1], 0, 0
-    if cx == 0:
-        return (cell_start[base], cell_start[base + 2],
-                cell_start[base + g.ncx - 1], cell_start[base + g.ncx])
-    if cx == g.ncx - 1:
-        return (cell_start[base + cx - 1], cell_start[base + g.ncx],
-                cell_start[base], cell_start[base + 1])
-    return cell_start[base + cx - 1], cell_start[base + cx + 2], 0, 0
+    if lo < 0:
+        return (cell_start[base], cell_start[base + hi + 1],
+                cell_start[base + g.ncx + lo], cell_start[base + g.ncx])
+    if hi >= g.ncx:
+        return (cell_start[base + lo], cell_start[base + g.ncx],
+                cell_start[base], cell_start[base + hi - g.ncx + 1])
+    return cell_start[base + lo], cell_start[base + hi + 1], 0, 0
 
 
 @jit

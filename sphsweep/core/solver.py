@@ -19,11 +19,12 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Iterable, Optional
 
+import numba
 import numpy as np
 
 from .emitters import EENERGY, N_COLUMNS
 from .integrators import evaluate, gravity_at, leapfrog_step, paper_step, symplectic_euler_step
-from .jit import jit
+from .jit import jit, pjit
 from .neighbours import Grid, make_grid
 from .params import INTEGRATORS, STATUS_REASONS, Params
 from .state import FLUID, Domain, Particles
@@ -46,58 +47,97 @@ def energy(pa, prm):
     return ke, pe
 
 
-@jit
+SCAN_CHUNK = 4096
+
+
+@pjit
 def scan(pa, prm, budget):
     """(vmax, amax, density error max, status code, n active fluid) over the active fluid.
 
-    budget (J/m): the mechanical energy put in so far, for the energy guard.
+    budget (J/m): the mechanical energy put in so far, for the energy guard. Threads scan chunks of
+    SCAN_CHUNK particles into partial results, combined in chunk order (the sums are reproducible
+    for a given particle count, whatever the thread count).
     """
     x, v, a, rho, kind, active = pa.x, pa.v, pa.a, pa.rho, pa.kind, pa.active
     mass = pa.mass
+    n = x.shape[0]
+    lo_x = prm.xmin - prm.guard_margin
+    hi_x = prm.xmax + prm.guard_margin
+    lo_y = prm.ymin - prm.guard_margin
+    hi_y = prm.ymax + prm.guard_margin
+    n_chunks = (n + SCAN_CHUNK - 1) // SCAN_CHUNK
+    # Per chunk: kinetic energy, max v², max a², max |ρ − ρ0|/ρ0, max compression, non-finite,
+    # outside, fluid count.
+    part = np.zeros((n_chunks, 8))
+    for ch in numba.prange(n_chunks):
+        ke = 0.0
+        v2 = 0.0
+        a2 = 0.0
+        derr = 0.0
+        comp = 0.0
+        bad = 0.0
+        out = 0.0
+        n_fluid = 0.0
+        for i in range(ch * SCAN_CHUNK, min(n, (ch + 1) * SCAN_CHUNK)):
+            if not active[i] or kind[i] != FLUID:
+                continue
+            n_fluid += 1.0
+            # The raw values, not v² etc.: LLVM folded isfinite(vx² + vy²) away under fastmath,
+            # and a NaN velocity went unseen until it reached the positions a step later.
+            if not (np.isfinite(v[i, 0]) and np.isfinite(v[i, 1]) and np.isfinite(a[i, 0])
+                    and np.isfinite(a[i, 1]) and np.isfinite(rho[i])
+                    and np.isfinite(x[i, 0]) and np.isfinite(x[i, 1])):
+                bad = 1.0
+                continue
+            s = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1]
+            q = a[i, 0] * a[i, 0] + a[i, 1] * a[i, 1]
+            e = abs(rho[i] - prm.rho0) / prm.rho0
+            ke += 0.5 * mass[i] * s
+            v2 = max(v2, s)
+            a2 = max(a2, q)
+            derr = max(derr, e)
+            comp = max(comp, rho[i] / prm.rho0 - 1.0)
+            if ((not prm.periodic_x and (x[i, 0] < lo_x or x[i, 0] > hi_x))
+                    or (not prm.periodic_y and (x[i, 1] < lo_y or x[i, 1] > hi_y))):
+                out = 1.0
+        part[ch, 0] = ke
+        part[ch, 1] = v2
+        part[ch, 2] = a2
+        part[ch, 3] = derr
+        part[ch, 4] = comp
+        part[ch, 5] = bad
+        part[ch, 6] = out
+        part[ch, 7] = n_fluid
     ke = 0.0
     v2 = 0.0
     a2 = 0.0
     derr = 0.0
     comp = 0.0
-    bad = 0
-    out = 0
-    n_fluid = 0
-    lo_x = prm.xmin - prm.guard_margin
-    hi_x = prm.xmax + prm.guard_margin
-    lo_y = prm.ymin - prm.guard_margin
-    hi_y = prm.ymax + prm.guard_margin
-    for i in range(x.shape[0]):
-        if not active[i] or kind[i] != FLUID:
-            continue
-        n_fluid += 1
-        s = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1]
-        q = a[i, 0] * a[i, 0] + a[i, 1] * a[i, 1]
-        e = abs(rho[i] - prm.rho0) / prm.rho0
-        if not (np.isfinite(s) and np.isfinite(q) and np.isfinite(e)
-                and np.isfinite(x[i, 0]) and np.isfinite(x[i, 1])):
-            bad = 1
-            continue
-        ke += 0.5 * mass[i] * s
-        v2 = max(v2, s)
-        a2 = max(a2, q)
-        derr = max(derr, e)
-        comp = max(comp, rho[i] / prm.rho0 - 1.0)
-        if ((not prm.periodic_x and (x[i, 0] < lo_x or x[i, 0] > hi_x))
-                or (not prm.periodic_y and (x[i, 1] < lo_y or x[i, 1] > hi_y))):
-            out = 1
+    bad = 0.0
+    out = 0.0
+    n_fluid = 0.0
+    for ch in range(n_chunks):
+        ke += part[ch, 0]
+        v2 = max(v2, part[ch, 1])
+        a2 = max(a2, part[ch, 2])
+        derr = max(derr, part[ch, 3])
+        comp = max(comp, part[ch, 4])
+        bad = max(bad, part[ch, 5])
+        out = max(out, part[ch, 6])
+        n_fluid += part[ch, 7]
     vmax = math.sqrt(v2)
     code = 0
-    if bad:
+    if bad > 0.0:
         code = 1
     elif vmax > prm.guard_speed:
         code = 2
     elif prm.guard_density > 0.0 and comp > prm.guard_density:
         code = 3
-    elif out:
+    elif out > 0.0:
         code = 4
     elif prm.guard_energy > 0.0 and budget > 0.0 and ke > prm.guard_energy * budget:
         code = 6
-    return vmax, math.sqrt(a2), derr, code, n_fluid
+    return vmax, math.sqrt(a2), derr, code, int(n_fluid)
 
 
 @jit

@@ -15,7 +15,7 @@ class Domain:
 
     Fluid particles must stay inside [xmin, xmax] × [ymin, ymax]; a fluid particle found outside it
     is a leak and stops the run (see solver.py). An axis marked periodic wraps instead of holding
-    walls; its length must be at least 3 h so the 3 × 3 cell stencil sees each neighbour once.
+    walls; its length must be at least 3 h so the cell stencil sees each neighbour once.
     """
 
     xmin: float
