@@ -65,7 +65,7 @@ def scan(pa, prm, budget):
     hi_x = prm.xmax + prm.guard_margin
     lo_y = prm.ymin - prm.guard_margin
     hi_y = prm.ymax + prm.guard_margin
-    n_chunks = (n + SCAN_CHUNK - 1) // SCAN_CHUNK
+    n_chunks = max(1, (n + SCAN_CHUNK - 1) // SCAN_CHUNK)
     # Per chunk: kinetic energy, max v², max a², max |ρ − ρ0|/ρ0, max compression, non-finite,
     # outside, fluid count.
     part = np.zeros((n_chunks, 8))
@@ -108,23 +108,10 @@ def scan(pa, prm, budget):
         part[ch, 5] = bad
         part[ch, 6] = out
         part[ch, 7] = n_fluid
-    ke = 0.0
-    v2 = 0.0
-    a2 = 0.0
-    derr = 0.0
-    comp = 0.0
-    bad = 0.0
-    out = 0.0
-    n_fluid = 0.0
-    for ch in range(n_chunks):
-        ke += part[ch, 0]
-        v2 = max(v2, part[ch, 1])
-        a2 = max(a2, part[ch, 2])
-        derr = max(derr, part[ch, 3])
-        comp = max(comp, part[ch, 4])
-        bad = max(bad, part[ch, 5])
-        out = max(out, part[ch, 6])
-        n_fluid += part[ch, 7]
+    ke = part[:, 0].sum()
+    v2, a2, derr, comp, bad, out = (part[:, 1].max(), part[:, 2].max(), part[:, 3].max(),
+                                    part[:, 4].max(), part[:, 5].max(), part[:, 6].max())
+    n_fluid = part[:, 7].sum()
     vmax = math.sqrt(v2)
     code = 0
     if bad > 0.0:
