@@ -375,6 +375,9 @@ def stability_map(sweep_dir: Path, sweep: xr.Dataset | None = None) -> xr.Datase
         "steps": (sweep["total_steps"].values, {"long_name": "time steps taken", "units": "1"}),
         "wall_time": (sweep["total_wall_time"].values, {"long_name": "wall-clock time of the case", "units": "s"}),
     }
+    if "wall_catches" in sweep:
+        out["wall_catches"] = (sweep["wall_catches"].values,
+                               {"long_name": "fluid particles the wall backstop put back (core/boundary.py)", "units": "1"})
     for name, var, long_name, units in (("density_error_peak", "density_error_max", "peak of max |rho - rho0|/rho0 over the run", "1"),
                                         ("max_speed_peak", "max_speed", "peak fluid speed over the run", "model velocity unit")):
         if var in sweep:

@@ -32,5 +32,5 @@ hydra:
       model.c0_factor: 5,10,20          # wcsph's Tait c0 = factor × the scene's expected speed
       viscosity: 0,10,300               # Pa·s for wcsph; its viscous limit binds above ~150–600
       scenario.n_particles: 500,2000
-      scenario.duration: 1.5            # √(L/g): past the dam's impact on the far wall (≈ 1.1)
-                                        # and the streams' on the floor (≈ 0.85)
+      # No scenario.duration: each scene runs to its own default end time (dam 6, single_stream
+      # 8, multi_stream 7 √(L/g), all three nozzles open), which is what "stable" is asked for.

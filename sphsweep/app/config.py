@@ -99,6 +99,7 @@ class ModelConfig:
     force_number: Optional[float] = None
     safety: Optional[float] = None
     guard_density: Optional[float] = None
+    guard_density_mach: Optional[float] = None
     reorder_every: Optional[int] = None
 
     def check(self):
@@ -117,7 +118,7 @@ class ModelConfig:
         if self.h_over_dx is not None and not 1.0 <= self.h_over_dx <= 5.0:
             raise ConfigError("model.h_over_dx", self.h_over_dx, "1 to 5 spacings")
         for k in ("av_alpha", "delta", "wall_damp", "floor_damp", "v_max", "velocity_damp",
-                  "guard_density"):
+                  "guard_density", "guard_density_mach"):
             at_least(f"model.{k}", getattr(self, k), 0.0, allow_none=True)
         at_least("model.reorder_every", self.reorder_every, 0, allow_none=True)
         if self.timestep == "fixed" and self.dt is None:

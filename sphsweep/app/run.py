@@ -251,6 +251,7 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
         wall_s=wall, stepping_wall_s=solver.wall_s if solver is not None else 0.0,
         compile_s=solver.compile_s if solver is not None else 0.0,
         particle_steps=solver.particle_steps if solver is not None else 0,
+        wall_catches=solver.wall_catches if solver is not None else 0,
         scenario=run.scene, model=run.model.name, viscosity=run.viscosity,
         sweep_coords=json.dumps(sweep_coords), case_dir=str(out_dir), config=config_yaml,
         versions=json.dumps(versions()), git_revision=git_revision(), core_source=source_hash(),

@@ -15,6 +15,13 @@ and, for the viscous term, the ghost velocity v_w = −Σ_f v_f W_wf / Σ_f W_wf
 slip). Fluid then feels the wall through the ordinary pressure term, which stops it: no fluid particle
 crosses (tests/unit/test_solver.py::test_dam_break_no_leak).
 
+Backstop: a fluid particle that still reaches a walled side of the box (the floor and the side
+walls; the top is open) is put back on the wall line with its outward velocity removed, and
+counted (`wall_backstop`; the run reports the count as wall_catches). It is a last resort, not
+the wall: in the Fig. 1 scenes and the validation scenes at their defaults it never fires
+(tests/unit/test_solver.py); it fires for jets that hit a wall at a fifth of the sound speed
+(c0_factor = 5), which went through the first wall row before it existed (the stability map).
+
 Notes: give the walls ⌈h/dx⌉ layers at the fluid's spacing; a thinner wall lets fast fluid through.
 """
 
@@ -99,6 +106,35 @@ def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
             rho[i] = prm.rho0
             v[i, 0] = 0.0
             v[i, 1] = 0.0
+
+
+@pjit
+def wall_backstop(x, v, kind, active, prm):
+    """Put fluid that crossed the floor or a side wall back on it, outward velocity removed.
+
+    x (N, 2) m, v (N, 2) m/s, changed in place; returns how many particles were caught. Sides on
+    a periodic axis have no wall; the top of the box is open (the solver's guard watches it).
+    """
+    caught = 0
+    for i in numba.prange(x.shape[0]):
+        if not active[i] or kind[i] != FLUID:
+            continue
+        hit = 0
+        if not prm.periodic_x:
+            if x[i, 0] < prm.xmin:
+                x[i, 0] = prm.xmin
+                v[i, 0] = max(v[i, 0], 0.0)
+                hit = 1
+            elif x[i, 0] > prm.xmax:
+                x[i, 0] = prm.xmax
+                v[i, 0] = min(v[i, 0], 0.0)
+                hit = 1
+        if not prm.periodic_y and x[i, 1] < prm.ymin:
+            x[i, 1] = prm.ymin
+            v[i, 1] = max(v[i, 1], 0.0)
+            hit = 1
+        caught += hit
+    return caught
 
 
 @jit

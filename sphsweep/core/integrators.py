@@ -16,7 +16,7 @@ import math
 
 import numba
 
-from .boundary import clamp_damp, wall_pressure, wrap_periodic
+from .boundary import clamp_damp, wall_backstop, wall_pressure, wrap_periodic
 from .emitters import emit
 from .eos import update_pressure
 from .forces import density_summation, fluid_forces
@@ -105,10 +105,19 @@ def drift(pa, dt, prm):
 
 
 @jit
+def backstop(pa, prm):
+    """The wall particles' backstop after a drift (boundary.wall_backstop); returns the catches."""
+    if prm.boundary == WALL_PARTICLES:
+        return wall_backstop(pa.x, pa.v, pa.kind, pa.active, prm)
+    return 0
+
+
+@jit
 def leapfrog_step(pa, g, cs, order, cell_of, prm, table, t, dt):
-    """One kick–drift–kick step from t to t + dt; returns n_grid."""
+    """One kick–drift–kick step from t to t + dt; returns (n_grid, wall catches)."""
     kick(pa, 0.5 * dt, prm)
     drift(pa, dt, prm)
+    caught = backstop(pa, prm)
     if table.shape[0] > 0:
         emit(pa, table, t + dt, prm)
     gx, gy = gravity_at(prm, t + dt)
@@ -116,25 +125,26 @@ def leapfrog_step(pa, g, cs, order, cell_of, prm, table, t, dt):
     kick(pa, 0.5 * dt, prm)
     if prm.boundary == CLAMP_DAMP:
         clamp_damp(pa.x, pa.v, pa.kind, pa.active, prm)
-    return n_grid
+    return n_grid, caught
 
 
 @jit
 def symplectic_euler_step(pa, g, cs, order, cell_of, prm, table, t, dt):
-    """One symplectic Euler step from t to t + dt; returns n_grid."""
+    """One symplectic Euler step from t to t + dt; returns (n_grid, wall catches)."""
     kick(pa, dt, prm)
     drift(pa, dt, prm)
+    caught = backstop(pa, prm)
     if prm.boundary == CLAMP_DAMP:
         clamp_damp(pa.x, pa.v, pa.kind, pa.active, prm)
     if table.shape[0] > 0:
         emit(pa, table, t + dt, prm)
     gx, gy = gravity_at(prm, t + dt)
-    return evaluate(pa, g, cs, order, cell_of, prm, gx, gy, True)
+    return evaluate(pa, g, cs, order, cell_of, prm, gx, gy, True), caught
 
 
 @jit
 def paper_step(pa, g, cs, order, cell_of, prm, table, t, dt):
-    """One step of the report's Algorithm 1 from t to t + dt; returns n_grid.
+    """One step of the report's Algorithm 1 from t to t + dt; returns (n_grid, 0).
 
     The report accumulates forces but never says how they move particles; as in the Clavet-style
     loop it follows, they act as a displacement dt² a at the predicted positions (the smallest
@@ -181,4 +191,4 @@ def paper_step(pa, g, cs, order, cell_of, prm, table, t, dt):
         wrap_periodic(x, kind, active, prm)
     if prm.boundary == CLAMP_DAMP:
         clamp_damp(x, v, kind, active, prm)
-    return n_grid
+    return n_grid, 0

@@ -72,6 +72,12 @@ class Model:
     safety: float = 1.0
     guard_speed_factor: float = 1.0  # guard speed = factor × c0 (Tait) or × v_max-or-c (ideal gas)
     guard_density: float = 0.3
+    # Tait only: the compression guard is at least this × the expected Mach number. A jet that hits
+    # a wall at speed v compresses the fluid by about v/c0 (water hammer, ρ c0 v), twice that where
+    # it reflects; at c0_factor = 5 that is 0.4, and a fixed 0.3 stopped two sound stream runs of
+    # the stability map at their impact on the floor (measured). 3 = twice the water hammer and
+    # half again; at c0_factor ≥ 10 the 0.3 above is the larger.
+    guard_density_mach: float = 3.0
     # Kinetic energy can only come from the potential and kinetic energy present at the start or
     # brought in by emitters; twice that means energy is being created (a blow-up too slow for the
     # speed guard: the paper dam at visc_number 0.15 gained 500× at speeds far under the guard).
@@ -165,8 +171,10 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
     gx, gy = gravity if gravity is not None else (0.0, -model.gravity)
     if model.eos == "tait":
         guard_speed = model.guard_speed_factor * c
+        guard_density = max(model.guard_density, model.guard_density_mach * expected_speed / c)
     else:
         guard_speed = model.guard_speed_factor * max(model.v_max, c, expected_speed)
+        guard_density = model.guard_density
     first_dt = dt if dt is not None else (model.dt if model.dt > 0 else 0.1 * h / (c + expected_speed))
     return Params(
         h=h, dx=dx, cw=cw, cg=cg, cl=cl, kernel_shape=KERNEL_SHAPES[kernel.shape], rho0=model.rho0, gx=gx, gy=gy,
@@ -191,7 +199,7 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         dt=float(first_dt), cfl=model.cfl, visc_number=model.visc_number,
         force_number=model.force_number, safety=model.safety,
         dt_min=1e-9 * math.sqrt(h / max(abs(gy), abs(gx), 1e-30)) if (gx or gy) else 1e-12,
-        guard_speed=guard_speed, guard_density=model.guard_density,
+        guard_speed=guard_speed, guard_density=guard_density,
         guard_energy=model.guard_energy,
         guard_margin=0.5 * dx, reorder_every=model.reorder_every,
     )

@@ -163,13 +163,15 @@ def reorder(pa, order, n_grid):
 
 @jit
 def advance(pa, g, cs, order, cell_of, prm, table, t, t_end, dt, step, max_steps, n_grid, e0):
-    """Step from t towards t_end (s), at most max_steps; returns (t, dt, step, status, work, n_grid, vmax, derr).
+    """Step from t towards t_end (s), at most max_steps; returns
+    (t, dt, step, status, work, n_grid, vmax, derr, caught).
 
-    work counts fluid particle-steps. The last step is shortened to land on t_end exactly.
+    work counts fluid particle-steps; caught, the wall backstop's catches (boundary.py). The last step is shortened to land on t_end exactly.
     e0 (J/m) is the mechanical energy at the start; emitters add theirs (table column EENERGY).
     """
     status = 0
     work = 0
+    caught = 0
     taken = 0
     vmax = 0.0
     derr = 0.0
@@ -184,11 +186,12 @@ def advance(pa, g, cs, order, cell_of, prm, table, t, t_end, dt, step, max_steps
             # Two equal steps rather than one full step and a sliver.
             h_step = 0.5 * remaining
         if prm.integrator == PAPER:
-            n_grid = paper_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
+            n_grid, c = paper_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
         elif prm.integrator == SYMPLECTIC_EULER:
-            n_grid = symplectic_euler_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
+            n_grid, c = symplectic_euler_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
         else:
-            n_grid = leapfrog_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
+            n_grid, c = leapfrog_step(pa, g, cs, order, cell_of, prm, table, t, h_step)
+        caught += c
         t = t_end if h_step == remaining else t + h_step
         step += 1
         taken += 1
@@ -203,7 +206,7 @@ def advance(pa, g, cs, order, cell_of, prm, table, t, t_end, dt, step, max_steps
         if dt < prm.dt_min:
             status = 5
             break
-    return t, dt, step, status, work, n_grid, vmax, derr
+    return t, dt, step, status, work, n_grid, vmax, derr, caught
 
 
 @dataclass
@@ -216,6 +219,7 @@ class RunResult:
     steps: int
     wall_s: float
     particle_steps: int
+    wall_catches: int = 0  # fluid particles the wall backstop put back (boundary.py)
 
 
 class Solver:
@@ -236,6 +240,7 @@ class Solver:
         self.reason = ""
         self.t_stop = math.nan
         self.particle_steps = 0
+        self.wall_catches = 0
         self.wall_s = 0.0
         self.vmax = 0.0
         self.density_error = 0.0
@@ -296,9 +301,10 @@ class Solver:
         start = time.perf_counter()
         out = self._advance_call(float(t_end), int(max_steps))
         self.wall_s += time.perf_counter() - start
-        t, dt, step, code, work, n_grid, vmax, derr = out
+        t, dt, step, code, work, n_grid, vmax, derr, caught = out
         self.t, self.dt, self.step_count = float(t), float(dt), int(step)
         self.particle_steps += int(work)
+        self.wall_catches += int(caught)
         self.grid.n_grid = int(n_grid)
         self.vmax, self.density_error = float(vmax), float(derr)
         if code != 0:
@@ -336,4 +342,4 @@ class Solver:
         if not self.finished:
             self.status = "completed"
         return RunResult(self.status, self.reason, self.t, self.step_count, self.wall_s,
-                         self.particle_steps)
+                         self.particle_steps, self.wall_catches)

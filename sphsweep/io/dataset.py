@@ -129,6 +129,8 @@ def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
                        end_time_reached=xr.Variable((), float(ds.attrs.get("t_end_reached", np.nan)),
                                                     {"units": "s"}),
                        total_particle_steps=xr.Variable((), float(ds.attrs.get("particle_steps", np.nan))),
+                       wall_catches=xr.Variable((), float(ds.attrs.get("wall_catches", np.nan)),
+                                                {"long_name": "fluid particles the wall backstop put back"}),
                        stepping_wall_time=xr.Variable((), float(ds.attrs.get("stepping_wall_s", np.nan)),
                                                       {"long_name": "wall time spent stepping (compile apart)", "units": "s"}),
                        compile_time=xr.Variable((), float(ds.attrs.get("compile_s", np.nan)),

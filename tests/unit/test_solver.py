@@ -58,6 +58,8 @@ def test_dam_break_no_leak_and_mass_kept(model):
     assert res.status == "completed", res.reason
     assert all(inside) and len(inside) > 100
     assert s.state.mass.sum() == m0
+    # The wall particles hold the fluid by themselves: their backstop never had to act.
+    assert res.wall_catches == 0
     # The fluid has moved: the front is past the column (paper's viscous gas spreads slowest).
     fl = s.state.fluid
     assert s.state.x[fl, 0].max() > 1.04 * case.info["column_width"]
@@ -127,9 +129,28 @@ def test_guard_energy_catches_a_slow_viscous_blow_up():
 def test_guard_leak():
     case, s = make("dam", "wcsph", n_particles=200, duration=1.0)
     i = np.flatnonzero(s.state.fluid)[0]
-    s.state.x[i] = [-0.5, 0.1]
+    # Over the open top: the walled sides have the backstop (the next test), the top only the guard.
+    s.state.x[i] = [0.5, case.domain.ymax + 0.5]
     res = s.run(case.end_time, every=case.output_every)
     assert res.status == "diverged" and "left the domain" in res.reason
+    assert res.steps <= 1
+
+
+def test_wall_backstop_catches_what_the_wall_particles_let_through():
+    # A particle fired at the floor at 0.8 c0 from just above it: the contact force stops only
+    # particles slower than about 0.26 c0 (its work over dx is 0.1 c0²/3), so this one reaches the
+    # wall line, where the backstop puts it back; nothing leaves, and the run carries on.
+    case, s = make("dam", "wcsph", n_particles=200, duration=0.5)
+    fl = np.flatnonzero(s.state.fluid)
+    i = fl[np.argmin(s.state.x[fl, 1])]
+    s.state.v[i] = (0.0, -0.8 * case.params.c0)
+    d = case.domain
+    lowest = []
+    res = s.run(case.end_time, [lambda sv: lowest.append(sv.state.x[sv.state.fluid, 1].min())],
+                every=case.output_every / 8)
+    assert res.wall_catches >= 1
+    assert res.status == "completed", res.reason
+    assert min(lowest) >= d.ymin
 
 
 def test_stable_run_is_not_flagged():
