@@ -18,19 +18,19 @@ crosses (tests/unit/test_solver.py::test_dam_break_no_leak).
 Backstop: a fluid particle that still reaches a walled side of the box (the floor and the side
 walls; the top is open) is put back on the wall line with its outward velocity removed, and
 counted (`wall_backstop`; the run reports the count as wall_catches). It is a last resort, not
-the wall: in the Fig. 1 scenes and the validation scenes at their defaults it never fires
-(tests/unit/test_solver.py); it fires for jets that hit a wall at a fifth of the sound speed
-(c0_factor = 5), which went through the first wall row before it existed (the stability map).
+the wall: the dam break never needs it (tests/unit/test_solver.py), the Fig. 1 streams at their
+defaults a few times a run (1–9 catches in ~19,000 steps, `make fig1`), and jets that hit a wall
+at a fifth of the sound speed (c0_factor = 5), which went through the first wall row before it
+existed, up to ~100 (the stability map).
 
 Notes: give the walls ⌈h/dx⌉ layers at the fluid's spacing; a thinner wall lets fast fluid through.
 """
-
-import math
 
 import numba
 
 from .eos import density
 from .jit import jit, pjit
+from .kernels import weight_shape
 from .neighbours import cell_coords, row_ranges, separation, stencil_row
 from .params import KERNEL_SHAPES
 from .state import FLUID, WALL
@@ -80,13 +80,7 @@ def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
                     r2 = dx * dx + dy * dy
                     if r2 >= h2:
                         continue
-                    if wendland:
-                        r = math.sqrt(r2)
-                        q = h - r
-                        w = q * q * q * q * (h + 4.0 * r)
-                    else:
-                        q = h2 - r2
-                        w = q * q * q
+                    w = weight_shape(r2, h, wendland)
                     sw += w
                     spw += p[j] * w
                     srx += rho[j] * dx * w

@@ -34,6 +34,7 @@ import numba
 import numpy as np
 
 from .jit import jit, pjit
+from .kernels import weight_shape
 from .neighbours import cell_coords, row_ranges, separation, stencil_row
 from .params import DENSITY_FORMS, KERNEL_SHAPES, PRESSURE_FORMS, VISCOSITY_FORMS
 from .state import FLUID
@@ -75,13 +76,7 @@ def density_summation(pa, g, cell_start, order, cell_of, n_grid, prm):
                     dx, dy = separation(xi, yi, x[j, 0], x[j, 1], g)
                     r2 = dx * dx + dy * dy
                     if r2 < h2:
-                        if wendland:
-                            r = math.sqrt(r2)
-                            q = h - r
-                            acc += mass[j] * q * q * q * q * (h + 4.0 * r)
-                        else:
-                            q = h2 - r2
-                            acc += mass[j] * q * q * q
+                        acc += mass[j] * weight_shape(r2, h, wendland)
         rho[i] = cw * acc
 
 

@@ -23,6 +23,21 @@ from typing import Callable
 
 import numpy as np
 
+from .jit import jit
+
+
+@jit
+def weight_shape(r2, h, wendland):
+    """W(r)/cw for r² < h² (the density kernel without its constant): (h − r)⁴ (h + 4r) for the
+    Wendland shape, (h² − r²)³ for poly6. The compiled loops multiply by cw, or not at all where
+    the constant cancels (Shepard weights)."""
+    if wendland:
+        r = math.sqrt(r2)
+        q = h - r
+        return q * q * q * q * (h + 4.0 * r)
+    q = h * h - r2
+    return q * q * q
+
 
 @dataclass(frozen=True)
 class KernelSet:

@@ -166,7 +166,8 @@ def advance(pa, g, cs, order, cell_of, prm, table, t, t_end, dt, step, max_steps
     """Step from t towards t_end (s), at most max_steps; returns
     (t, dt, step, status, work, n_grid, vmax, derr, caught).
 
-    work counts fluid particle-steps; caught, the wall backstop's catches (boundary.py). The last step is shortened to land on t_end exactly.
+    work counts fluid particle-steps; caught, the wall backstop's catches (boundary.py). The last
+    step is shortened to land on t_end exactly.
     e0 (J/m) is the mechanical energy at the start; emitters add theirs (table column EENERGY).
     """
     status = 0

@@ -45,7 +45,8 @@ def test_kick_and_drift_match_numpy(model):
     # The continuity form (wcsph) kicks ρ too; summation density (paper) leaves it alone.
     rho = before.rho + (1e-3 * before.drho * moving if model == "wcsph" else 0.0)
     np.testing.assert_allclose(p.rho, rho, rtol=1e-15, atol=0)
-    assert np.abs(p.rho - before.rho).max() > (0.01 if model == "wcsph" else -1)
+    if model == "wcsph":
+        assert np.abs(p.rho - before.rho).max() > 0.01  # the kick really moved ρ
 
 
 def test_scan_matches_numpy_across_chunks():
