@@ -46,7 +46,10 @@ hydra:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
   sweep:
     dir: outputs/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
-    subdir: ${scenario.name}/${hydra:job.override_dirname}
+    # The scenario, then every key set on the command line that changes results, values written
+    # one way (sphsweep/app/main.py: case_name): viscosity=1 and viscosity=1.0 are one case, and
+    # overwrite/progress/threads name nothing.
+    subdir: ${scenario.name}/${sphsweep_case:${hydra:overrides.task}}
   job:
     config:
       override_dirname:

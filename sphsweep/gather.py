@@ -4,6 +4,7 @@ cases were run with `expect_divergence: true` (+experiment=stability) a diverged
 there it exits 1 only for a failed case, and also writes the stability map (sphsweep/stability.py)."""
 
 import argparse
+import json
 import math
 import sys
 from pathlib import Path
@@ -31,18 +32,72 @@ def summary_table(sweep) -> tuple[str, list[tuple[str, str]]]:
     return "\n".join([header] + rows), bad
 
 
-def gather_and_report(sweep_dir: Path, expect_divergence: bool | None = None) -> int:
-    """Gather, draw, print; the exit code. expect_divergence None: read it from the cases' configs."""
-    from .app import plots
-    from .io.dataset import gather
+GATHERED = ".sweeps/gathered.json"  # what the last gather wrote: sweep.nc and its figures
+
+
+def remove_gathered(sweep_dir: Path) -> None:
+    """Remove sweep.nc and the figures of the last gather (a new sweep starts, or a gather
+    failed): no stale file may look like the result of the sweep just run."""
+    sweep_dir = Path(sweep_dir)
+    listed = sweep_dir / GATHERED
+    files = [sweep_dir / "sweep.nc"]
+    try:
+        files += [Path(f) for f in json.loads(listed.read_text()).get("files", [])]
+    except (OSError, ValueError):
+        pass
+    for f in files:
+        if f.is_file():
+            f.unlink()
+    listed.unlink(missing_ok=True)
+
+
+def gather_and_report(sweep_dir: Path, expect_divergence: bool | None = None,
+                      sweep_id: str | None = None) -> int:
+    """Gather, draw, print; the exit code (0 all well, 1 a case failed or diverged, 2 the gather
+    itself failed: one line on stderr, and no sweep.nc left behind).
+
+    sweep_id: the sweep whose cases to gather (its manifest, io/manifest.py); None: the newest
+    sweep launched into the folder, or every case in it when it has no manifest.
+    expect_divergence None: read it from the cases' configs.
+    """
+    from filelock import FileLock
+
+    from .io import manifest
 
     sweep_dir = Path(sweep_dir)
     if sweep_dir.exists() and not sweep_dir.is_dir():
         print(f"sphsweep.gather: error: sweep_dir={str(sweep_dir)!r} is a file; allowed: a folder "
               "holding case folders with diagnostics.nc", file=sys.stderr)
         return 2
+    if not sweep_dir.is_dir():
+        print(f"sphsweep.gather: error: sweep_dir={str(sweep_dir)!r} does not exist; allowed: a "
+              "folder holding case folders with diagnostics.nc", file=sys.stderr)
+        return 2
     try:
-        sweep = gather(sweep_dir, sweep_dir / "sweep.nc")
+        # One gather at a time per folder (two sweeps launched together); with the lock held any
+        # temporary sweep.nc is a dead gather's (kill -9) and goes.
+        with FileLock(str(sweep_dir / ".sweep.lock")):
+            for tmp in sweep_dir.glob(".sweep.nc.tmp-*"):
+                tmp.unlink(missing_ok=True)
+            return _gather_and_report(sweep_dir, expect_divergence, sweep_id, manifest)
+    except Exception as e:  # noqa: BLE001 - one clear line, never a traceback or a stale sweep.nc
+        try:
+            remove_gathered(sweep_dir)
+        except OSError:
+            pass
+        print(f"sphsweep.gather: error: could not gather {sweep_dir}: {type(e).__name__}: {e}",
+              file=sys.stderr)
+        return 2
+
+
+def _gather_and_report(sweep_dir: Path, expect_divergence, sweep_id, manifest) -> int:
+    from .app import plots
+    from .io.dataset import gather
+
+    folder = sweep_dir / manifest.FOLDER / sweep_id if sweep_id else manifest.latest_sweep(sweep_dir)
+    entries = manifest.read_entries(folder) if folder is not None else None
+    try:
+        sweep = gather(sweep_dir, sweep_dir / "sweep.nc", entries)
     except FileNotFoundError as e:
         print(f"sphsweep.gather: error: {e}", file=sys.stderr)
         return 2
@@ -62,6 +117,8 @@ def gather_and_report(sweep_dir: Path, expect_divergence: bool | None = None) ->
         figures += made if isinstance(made, list) else [made]
     table, bad = summary_table(sweep)
     print(table)
+    if folder is not None:
+        print(f"\nsweep {folder.name}: {len(entries)} job(s), {int(sweep.attrs['n_cases'])} case(s)")
     print(f"\nsweep: {sweep_dir / 'sweep.nc'}")
     for f in figures:
         if f is not None:
@@ -76,11 +133,14 @@ def gather_and_report(sweep_dir: Path, expect_divergence: bool | None = None) ->
         from .stability import write_map
 
         for f in write_map(sweep_dir, sweep):
+            figures.append(f)
             print(f"stability map: {f}")
         diverged = [b for st, b in bad if st == "diverged"]
         if diverged:
             print(f"\n{len(diverged)} case(s) diverged (results of this sweep: expect_divergence=true)")
         bad = [(st, b) for st, b in bad if st != "diverged"]
+    manifest.write_json_atomic(sweep_dir / GATHERED, dict(
+        sweep=folder.name if folder is not None else "", files=[str(f) for f in figures if f is not None]))
     if bad:
         print(f"\n{len(bad)} case(s) did not complete:", file=sys.stderr)
         for _, b in bad:

@@ -1,9 +1,43 @@
 # Weakly compressible SPH in SI units: Tait (c0 = 10 x the largest expected speed), continuity
-# density with delta-SPH, momentum-conserving pressure, Morris laminar viscosity, Stormer-Verlet
-# (integrator: verlet), adaptive dt, Adami wall particles. Any field of sphsweep.core.models.Model can be set here or
-# on the command line (model.safety=0.5); null keeps the preset's value.
-defaults:
-  - model_schema   # sphsweep.app.config.ModelConfig: every field, typed, null = the preset's
-  - _self_
-
+# density with delta-SPH, momentum-conserving pressure, Morris laminar viscosity, Stormer-Verlet,
+# adaptive dt, Adami wall particles. Every value the model runs with is here, so
+# `python -m sphsweep +scenario=dam --cfg job` prints the model that will run and every case's
+# .hydra/config.yaml and diagnostics.nc carry it. Any key can be set on the command line
+# (model.safety=0.5). Types and ranges: sphsweep/app/config.py (ModelConfig); what each value
+# means and why it was chosen: sphsweep/core/models.py (Model). tests/unit/test_model_presets.py
+# holds this file equal to the core's preset `MODELS["wcsph"]`.
 name: wcsph
+kernel: wendland2d          # wendland2d | muller2d | report3d
+eos: tait                   # tait | ideal_gas
+density: continuity         # continuity | summation
+pressure: momentum          # momentum (p/rho^2) | muller ((p_i + p_j)/(2 rho_j))
+viscosity_form: morris      # morris | muller
+integrator: verlet          # verlet | leapfrog | symplectic_euler | paper
+boundary: wall_particles    # wall_particles | clamp_damp
+timestep: adaptive          # adaptive | fixed
+h_over_dx: 2.5              # kernel support radius / particle spacing
+length_scale: 1.0           # the scenes' reference length L (m)
+rho0: 1000.0                # rest density (kg m-3)
+gravity: 9.81               # m s-2
+gas_k: 0.0                  # ideal-gas stiffness k (unused by tait)
+c0_factor: 10.0             # Tait sound speed c0 = c0_factor x the scene's expected speed
+gamma: 7.0                  # Tait exponent
+clamp_pressure: true        # no negative pressure
+wall_repulsion: 0.1         # wall contact force K / c0^2
+av_alpha: 0.02              # Monaghan artificial viscosity alpha
+delta: 0.1                  # delta-SPH density diffusion
+no_slip: true               # wall particles carry the mirrored velocity
+wall_damp: 0.0              # clamp_damp only
+floor_damp: 0.0             # clamp_damp only
+v_max: 0.0                  # speed cap (m s-1), 0 = none
+velocity_damp: 1.0          # clamp_damp only
+dt: 0.0                     # fixed step (s); with timestep=adaptive only the first guess (0: derived)
+cfl: 0.125                  # per support radius
+visc_number: 0.03125
+force_number: 0.177
+safety: 1.0                 # factor on the adaptive step
+guard_speed_factor: 1.0     # divergence guard: speed above this x c0
+guard_density: 0.3          # divergence guard: compression (rho - rho0)/rho0 above this
+guard_density_mach: 3.0     # ... and at least this x the expected Mach number
+guard_energy: 2.0           # divergence guard: kinetic energy above this x the energy put in
+reorder_every: 20           # steps between re-sorting particles by cell

@@ -6,13 +6,13 @@ names the key, the value and what is allowed.
 """
 
 import math
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, make_dataclass
 from typing import Any, Optional
 
 from omegaconf import MISSING, DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from ..core.models import MODELS
+from ..core.models import MODELS, Model
 from ..core.params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, PRESSURE_FORMS, TIMESTEPS,
                            VISCOSITY_FORMS)
 from ..core.kernels import KERNELS
@@ -66,75 +66,62 @@ def one_of(key, value, choices, allow_none=True):
         raise ConfigError(key, value, f"one of {sorted(choices)}")
 
 
-@dataclass
-class ModelConfig:
-    """`model=paper|wcsph`, and any field of the preset overridden (None keeps the preset's)."""
+def _model_fields():
+    """ModelConfig's fields: every field of the core's `Model` (bar its notes), with its type and
+    the wcsph default, so the schema cannot lack one (`viscosity` is called `viscosity_form` here:
+    the top-level `viscosity` is μ)."""
+    out = []
+    for f in fields(Model):
+        if f.name == "notes":
+            continue
+        name = "viscosity_form" if f.name == "viscosity" else f.name
+        default = "wcsph" if f.name == "name" else f.default
+        out.append((name, f.type, field(default=default)))
+    return out
 
-    name: str = "wcsph"
-    kernel: Optional[str] = None
-    eos: Optional[str] = None
-    density: Optional[str] = None
-    pressure: Optional[str] = None
-    viscosity_form: Optional[str] = None
-    integrator: Optional[str] = None
-    boundary: Optional[str] = None
-    timestep: Optional[str] = None
-    h_over_dx: Optional[float] = None
-    rho0: Optional[float] = None
-    gravity: Optional[float] = None
-    gas_k: Optional[float] = None
-    c0_factor: Optional[float] = None
-    gamma: Optional[float] = None
-    clamp_pressure: Optional[bool] = None
-    av_alpha: Optional[float] = None
-    delta: Optional[float] = None
-    no_slip: Optional[bool] = None
-    wall_damp: Optional[float] = None
-    floor_damp: Optional[float] = None
-    v_max: Optional[float] = None
-    velocity_damp: Optional[float] = None
-    dt: Optional[float] = None
-    cfl: Optional[float] = None
-    visc_number: Optional[float] = None
-    force_number: Optional[float] = None
-    safety: Optional[float] = None
-    guard_density: Optional[float] = None
-    guard_density_mach: Optional[float] = None
-    reorder_every: Optional[int] = None
+
+_ModelFields = make_dataclass("_ModelFields", _model_fields())
+
+
+@dataclass
+class ModelConfig(_ModelFields):
+    """`model=paper|wcsph`: a preset's values, every one of them (conf/model/*.yaml), any field
+    overridden on the command line. The schema (types, ranges) of every model.* key."""
 
     def check(self):
         one_of("model.name", self.name, MODELS, allow_none=False)
-        one_of("model.kernel", self.kernel, KERNELS)
-        one_of("model.eos", self.eos, EOS)
-        one_of("model.density", self.density, DENSITY_FORMS)
-        one_of("model.pressure", self.pressure, PRESSURE_FORMS)
-        one_of("model.viscosity_form", self.viscosity_form, VISCOSITY_FORMS)
-        one_of("model.integrator", self.integrator, INTEGRATORS)
-        one_of("model.boundary", self.boundary, BOUNDARIES)
-        one_of("model.timestep", self.timestep, TIMESTEPS)
-        for k in ("h_over_dx", "rho0", "gravity", "gas_k", "c0_factor", "gamma", "dt", "cfl",
-                  "visc_number", "force_number", "safety"):
-            positive(f"model.{k}", getattr(self, k), allow_none=True)
-        if self.h_over_dx is not None and not 1.0 <= self.h_over_dx <= 5.0:
+        one_of("model.kernel", self.kernel, KERNELS, allow_none=False)
+        one_of("model.eos", self.eos, EOS, allow_none=False)
+        one_of("model.density", self.density, DENSITY_FORMS, allow_none=False)
+        one_of("model.pressure", self.pressure, PRESSURE_FORMS, allow_none=False)
+        one_of("model.viscosity_form", self.viscosity_form, VISCOSITY_FORMS, allow_none=False)
+        one_of("model.integrator", self.integrator, INTEGRATORS, allow_none=False)
+        one_of("model.boundary", self.boundary, BOUNDARIES, allow_none=False)
+        one_of("model.timestep", self.timestep, TIMESTEPS, allow_none=False)
+        for k in ("h_over_dx", "length_scale", "rho0", "gravity", "c0_factor", "gamma", "cfl",
+                  "visc_number", "force_number", "safety", "guard_speed_factor"):
+            positive(f"model.{k}", getattr(self, k))
+        if not 1.0 <= self.h_over_dx <= 5.0:
             raise ConfigError("model.h_over_dx", self.h_over_dx, "1 to 5 spacings")
-        for k in ("av_alpha", "delta", "wall_damp", "floor_damp", "v_max", "velocity_damp",
-                  "guard_density", "guard_density_mach"):
-            at_least(f"model.{k}", getattr(self, k), 0.0, allow_none=True)
-        at_least("model.reorder_every", self.reorder_every, 0, allow_none=True)
-        if self.timestep == "fixed" and self.dt is None:
-            raise ConfigError("model.dt", None, "a step > 0 (s) when model.timestep=fixed")
-        model = self.build()
-        if model.integrator == "verlet" and model.density != "continuity":
-            raise ConfigError("model.integrator", model.integrator,
+        for k in ("gas_k", "av_alpha", "delta", "wall_repulsion", "wall_damp", "floor_damp", "v_max",
+                  "velocity_damp", "dt", "guard_density", "guard_density_mach", "guard_energy"):
+            at_least(f"model.{k}", getattr(self, k), 0.0)
+        at_least("model.reorder_every", self.reorder_every, 0)
+        if self.timestep == "fixed" and not self.dt > 0:
+            raise ConfigError("model.dt", self.dt, "a step > 0 (s) when model.timestep=fixed")
+        if self.eos == "ideal_gas" and not self.gas_k > 0:
+            # p = k (ρ − ρ0) with k = 0 is no pressure and no sound speed: nothing limits the step.
+            raise ConfigError("model.gas_k", self.gas_k,
+                              "a stiffness > 0 with model.eos=ideal_gas (the paper preset's is 0.005)")
+        if self.integrator == "verlet" and self.density != "continuity":
+            raise ConfigError("model.integrator", self.integrator,
                               f"one of {sorted(set(INTEGRATORS) - {'verlet'})} with "
-                              f"model.density={model.density} (verlet integrates the continuity density)")
+                              f"model.density={self.density} (verlet integrates the continuity density)")
 
-    def build(self):
-        """The core `Model` with the overrides applied."""
-        model = MODELS[self.name]
-        changes = {("viscosity" if k == "viscosity_form" else k): v
-                   for k, v in asdict(self).items() if k != "name" and v is not None}
-        return model.with_(**changes)
+    def build(self) -> Model:
+        """The core `Model` these values describe (the preset's notes kept)."""
+        values = {("viscosity" if k == "viscosity_form" else k): v for k, v in asdict(self).items()}
+        return MODELS[self.name].with_(**values)
 
 
 @dataclass
@@ -151,6 +138,9 @@ class DamConfig:
     def check(self):
         positive("scenario.column_width", self.column_width)
         positive("scenario.column_height", self.column_height)
+        positive("scenario.tank_width", self.tank_width)
+        if self.tank_width > MAX_TANK:
+            raise ConfigError("scenario.tank_width", self.tank_width, f"at most {MAX_TANK:g} (units of L)")
         if not self.column_width <= self.tank_width:
             raise ConfigError("scenario.column_width", self.column_width,
                               f"at most scenario.tank_width={self.tank_width}")
@@ -240,6 +230,9 @@ class HydrostaticConfig:
     def check(self):
         positive("scenario.depth", self.depth)
         positive("scenario.tank_width", self.tank_width)
+        for k in ("depth", "tank_width"):
+            if getattr(self, k) > MAX_TANK:
+                raise ConfigError(f"scenario.{k}", getattr(self, k), f"at most {MAX_TANK:g} (units of L)")
         at_least("scenario.ramp", self.ramp, 0.0)
         if not self.ramp < self.duration:
             raise ConfigError("scenario.ramp", self.ramp,
@@ -283,17 +276,58 @@ SCENE_SCHEMAS = {"dam": DamConfig, "single_stream": SingleStreamConfig,
 assert set(SCENE_SCHEMAS) == set(SCENES)
 
 
+# A case's outputs are kept in memory until it ends (one record of diagnostics each, ~1 kB with
+# the recording's buffers): 100,000 is 20 times the densest sweep we run and still small.
+MAX_OUTPUTS = 100_000
+MAX_DURATION = 1e4  # in the scene's time unit (√(L/g), L/U or L²/ν): far past any steady state
+MIN_FLUID = 4  # fewer is not a fluid: no particle would have a neighbour on each side
+MAX_TANK = 100.0  # tank widths, in units of L
+
+
 def check_common(sc):
-    if not (isinstance(sc.n_particles, int) and 1 <= sc.n_particles <= MAX_PARTICLES):
+    if not (isinstance(sc.n_particles, int) and MIN_FLUID <= sc.n_particles <= MAX_PARTICLES):
         raise ConfigError("scenario.n_particles", sc.n_particles,
-                          f"an integer from 1 to {MAX_PARTICLES:,} (about {BYTES_PER_PARTICLE} B each "
+                          f"an integer from {MIN_FLUID} to {MAX_PARTICLES:,} (about {BYTES_PER_PARTICLE} B each "
                           f"must fit in half of this machine's {memory_bytes() / 2**30:.0f} GiB)")
     positive("scenario.spacing", sc.spacing, allow_none=True)
     positive("scenario.duration", sc.duration)
+    if sc.duration > MAX_DURATION:
+        raise ConfigError("scenario.duration", sc.duration, f"at most {MAX_DURATION:g} (the scene's time unit)")
     positive("scenario.output_every", sc.output_every)
     if sc.output_every > sc.duration:
         raise ConfigError("scenario.output_every", sc.output_every,
                           f"at most scenario.duration={sc.duration}")
+    if sc.duration / sc.output_every > MAX_OUTPUTS:
+        raise ConfigError("scenario.output_every", sc.output_every,
+                          f"at least scenario.duration / {MAX_OUTPUTS:,} = {sc.duration / MAX_OUTPUTS:.3g} "
+                          f"(at most {MAX_OUTPUTS:,} outputs a case)")
+
+
+def check_size(name: str, model: Model, sc, snapshots: int) -> None:
+    """Refuse, from the scene's own estimate and before anything is allocated, a case too large
+    for this machine, a spacing too coarse for the scene, or more snapshots than outputs."""
+    params = {f.name: getattr(sc, f.name) for f in fields(sc) if f.name != "name"}
+    est = SCENES[name].size(model, **params)
+    key, value = ("scenario.spacing", sc.spacing) if sc.spacing is not None else \
+        ("scenario.n_particles", sc.n_particles)
+    if sc.spacing is not None and not est["dx"] <= est["fit"] / 2:
+        raise ConfigError(key, value, f"at most {est['fit'] / 2:.4g} (two spacings across the "
+                          f"scene's {est['fit']:.4g}, in the model's length unit)")
+    if not est["n_fluid"] >= MIN_FLUID:
+        raise ConfigError(key, value, f"a spacing that gives at least {MIN_FLUID} fluid particles "
+                          f"(this one gives about {est['n_fluid']:.3g})")
+    total = est["n_fluid"] + est["n_wall"]
+    if not total <= MAX_PARTICLES:
+        raise ConfigError(key, value, f"a case of at most {MAX_PARTICLES:,} particles on this "
+                          f"machine (this one: about {total:.3g}, {est['n_fluid']:.3g} fluid + "
+                          f"{est['n_wall']:.3g} wall)")
+    n_out = int(sc.duration / sc.output_every) + 1
+    if snapshots > n_out:
+        raise ConfigError("snapshots", snapshots, f"1 to {n_out} (one a output at most)")
+    snap_bytes = snapshots * est["n_fluid"] * 3 * 8
+    if snap_bytes > memory_bytes() / 4:
+        raise ConfigError("snapshots", snapshots, f"at most {int(memory_bytes() / 4 / (24 * est['n_fluid'])):,} "
+                          f"at {est['n_fluid']:.3g} fluid particles (a quarter of this machine's memory)")
 
 
 @dataclass
@@ -337,6 +371,26 @@ class RunConfig:
     progress: bool
     inject_fault: str
 
+    def resolved(self) -> dict:
+        """Every value that determines this case's results, resolved (no nulls, no presets by
+        name only): the scene and all its parameters, every field of the model, μ, what is
+        written. The run switches (SWITCHES) are left out: they change how a case runs, not what
+        it computes. This is what a finished case is keyed on (with the sources and versions:
+        app/provenance.py) and what diagnostics.nc stores as `resolved`."""
+        model = {k: v for k, v in asdict(self.model).items() if k != "notes"}
+        return dict(scenario=self.scene, scene_params={k: list(v) if isinstance(v, tuple) else v
+                                                       for k, v in self.scene_params.items()},
+                    model=model, viscosity=self.viscosity, recording=self.recording,
+                    record_every=self.record_every, snapshots=self.snapshots,
+                    inject_fault=self.inject_fault)
+
+
+# Keys that change how a case runs but not what it computes: they neither name a case's folder
+# nor key its results, so a re-run with overwrite=true or progress=false reuses (or replaces) the
+# same case. threads: every pass gives the same numbers on any thread count (the scan combines
+# its chunks in order; the pair passes write each particle from one thread).
+SWITCHES = ("overwrite", "progress", "threads", "expect_divergence")
+
 
 def _format(e: OmegaConfBaseException, prefix: str = "") -> str:
     key = getattr(e, "full_key", None) or ""
@@ -368,6 +422,8 @@ def validate(cfg: DictConfig) -> RunConfig:
     check_common(sc)
     sc.check()
     mc.check()
+    at_least("snapshots", app.snapshots, 1)
+    check_size(name, mc.build(), sc, app.snapshots)
     v = app.viscosity
     if v is None:
         model = mc.build()
@@ -376,7 +432,6 @@ def validate(cfg: DictConfig) -> RunConfig:
     if not (math.isfinite(v) and 0.0 <= v <= 1e4):
         raise ConfigError("viscosity", v, "a dynamic viscosity from 0 to 1e4 (Pa·s)")
     at_least("record_every", app.record_every, 1)
-    at_least("snapshots", app.snapshots, 1)
     if not 1 <= app.threads <= 256:
         raise ConfigError("threads", app.threads, "1 to 256")
     one_of("inject_fault", app.inject_fault, FAULTS, allow_none=False)

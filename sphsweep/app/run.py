@@ -1,10 +1,11 @@
 """One case, start to finish: config → scene → solver → observers → files. Never raises for a
 failing case: the failure is recorded in the case's files and returned."""
 
+import hashlib
 import json
 import logging
 import math
-import platform
+import os
 import time
 import traceback
 from dataclasses import dataclass
@@ -12,13 +13,14 @@ from pathlib import Path
 
 import numba
 import numpy as np
+from filelock import FileLock, Timeout
 
-from .. import __version__
 from ..core.jit import source_hash
 from ..core.solver import Solver
 from ..diagnostics import sample
 from ..io.dataset import case_dataset, write_atomic
 from ..scenes import get_scene
+from .provenance import git_revision, result_key, sources_hash, versions
 
 log = logging.getLogger("sphsweep")
 
@@ -34,28 +36,6 @@ class CaseResult:
     steps: int
     wall_s: float
     kinetic_energy: float
-
-
-def versions() -> dict:
-    import hydra
-    import netCDF4
-    import rerun
-    import xarray
-
-    return dict(sphsweep=__version__, python=platform.python_version(), numpy=np.__version__,
-                numba=numba.__version__, xarray=xarray.__version__, netCDF4=netCDF4.__version__,
-                rerun_sdk=rerun.__version__, hydra_core=hydra.__version__)
-
-
-def git_revision() -> str:
-    import subprocess
-
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5,
-                             cwd=Path(__file__).parent)
-        return out.stdout.strip() if out.returncode == 0 else ""
-    except (OSError, subprocess.SubprocessError):
-        return ""
 
 
 FINAL = ("completed", "diverged")
@@ -101,10 +81,22 @@ def check_interrupted() -> None:
         raise CaseInterrupted(_SIGNAL["received"])
 
 
-def previous_result(out_dir: Path, config_yaml: str, case_name: str) -> CaseResult | None:
-    """The recorded outcome of this case if it already ran to a final status with the same config.
+def file_sha256(path: Path) -> str:
+    """sha256 of a file's bytes (a recording of 200 MB: about 0.3 s)."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def previous_result(out_dir: Path, key: str, case_name: str, recording: bool) -> CaseResult | None:
+    """The recorded outcome of this case if it already ran to a final status with the same key
+    (provenance.result_key: resolved config, sources, versions) and every file it wrote is there
+    and whole; None otherwise (the case is run again).
 
     A diverged case is final too (the same config diverges the same way); a failed one is rerun.
+    Anything unreadable or inconsistent, a damaged attribute included, means "run it again".
     """
     path = out_dir / "diagnostics.nc"
     if not path.exists():
@@ -114,31 +106,52 @@ def previous_result(out_dir: Path, config_yaml: str, case_name: str) -> CaseResu
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             attrs = dict(ds.attrs)
-            ke = float(ds["kinetic_energy"].values[-1]) if "kinetic_energy" in ds and ds.sizes.get("time") else math.nan
-    except (OSError, ValueError, KeyError):
+            ke = (float(ds["kinetic_energy"].values[-1])
+                  if "kinetic_energy" in ds and ds.sizes.get("time") else math.nan)
+        if attrs.get("status") not in FINAL or attrs.get("result_key") != key:
+            return None
+        rrd = out_dir / "particles.rrd"
+        if recording:
+            # The recording is part of the result: present, and the very bytes the case wrote.
+            if not rrd.is_file() or rrd.stat().st_size != int(attrs["recording_bytes"]):
+                return None
+            if file_sha256(rrd) != attrs["recording_sha256"]:
+                return None
+        return CaseResult(case_name, str(attrs["status"]), str(attrs.get("reason", "")),
+                          float(attrs["t_end_reached"]), int(attrs["steps"]),
+                          float(attrs["wall_s"]), ke)
+    except Exception as e:  # noqa: BLE001 - a damaged file of any kind is a case to rerun
+        log.warning("%s: the previous result in %s is unreadable (%s: %s); running the case again",
+                    case_name, out_dir, type(e).__name__, e)
         return None
-    if attrs.get("status") not in FINAL or strip_switches(attrs.get("config", "")) != strip_switches(config_yaml):
-        return None
-    # The same config run by other physics (an edited core, a changed model default) is not the
-    # same case: the core's source hash (the one that keys numba's cache) must match too.
-    if attrs.get("core_source") != source_hash():
-        return None
-    return CaseResult(case_name, str(attrs["status"]), str(attrs.get("reason", "")),
-                      float(attrs.get("t_end_reached", math.nan)), int(attrs.get("steps", 0)),
-                      float(attrs.get("wall_s", math.nan)), ke)
-
-
-def strip_switches(config_yaml: str) -> str:
-    """The config without the keys that do not change results (overwrite, progress,
-    expect_divergence)."""
-    return "\n".join(line for line in config_yaml.splitlines()
-                     if not line.startswith(("overwrite:", "progress:", "expect_divergence:")))
 
 
 def clean_stale(out_dir: Path) -> None:
-    """Remove temporary files an interrupted earlier attempt left (they never look complete)."""
+    """Remove temporary files an interrupted earlier attempt left (they never look complete).
+
+    Called only with the case's lock held (`run_case`), so no live writer's temporary is touched.
+    """
     for p in out_dir.glob(".*.tmp-*"):
         p.unlink(missing_ok=True)
+
+
+LOCK_NAME = ".case.lock"
+
+
+def case_lock(out_dir: Path, case_name: str) -> FileLock:
+    """The case folder's lock, acquired: one process at a time runs, skips or replaces a case
+    (two sweeps on one folder, a launcher's workers given the same folder). Waits for the holder."""
+    lock = FileLock(str(out_dir / LOCK_NAME))
+    try:
+        lock.acquire(timeout=0)
+    except Timeout:
+        log.info("%s: another process holds %s; waiting for it", case_name, out_dir / LOCK_NAME)
+        lock.acquire()
+    return lock
+
+
+class CaseCollision(Exception):
+    """Another case of the same sweep has this case's folder (hydra.sweep.subdir lacks a key)."""
 
 
 class Progress:
@@ -169,21 +182,57 @@ class Progress:
             self.bar.close()
 
 
-def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml: str) -> CaseResult:
-    """Run one validated case into out_dir, writing diagnostics.nc and particles.rrd.
+def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml: str,
+             membership=None) -> CaseResult:
+    """Run one validated case into out_dir, writing particles.rrd (if recording) and diagnostics.nc.
 
-    A case already completed (or diverged) with the same resolved config is skipped and its
-    recorded outcome returned, unless run.overwrite.
+    A case already completed (or diverged) with the same result key and whole files is skipped
+    and its recorded outcome returned, unless run.overwrite. membership (io.manifest.Membership):
+    the job's entry in its sweep's manifest, claimed before the case runs (a folder that another
+    case of the same sweep holds is refused: the case fails, nothing is overwritten) and updated
+    with the outcome. Never raises for a failing case.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    if not run.overwrite:
-        done = previous_result(out_dir, config_yaml, case_name)
-        if done is not None:
-            log.info("%s: already %s with this config, skipped (overwrite=true reruns it)",
-                     case_name, done.status)
-            return done
-    clean_stale(out_dir)
+    resolved = run.resolved()
+    key = result_key(resolved)
+    entry = dict(case=case_name, coords=sweep_coords, result_key=key)
+    lock = case_lock(out_dir, case_name)
+    try:
+        if membership is not None:
+            rel = membership.relative(out_dir)
+            entry["case_dir"] = rel
+            clash = [e for e in membership.others()
+                     if e.get("case_dir") == rel and e.get("result_key") != key]
+            if clash:
+                reason = (f"CaseCollision: its folder {out_dir} is that of case {clash[0].get('case')!r} of "
+                          "the same sweep (hydra.sweep.subdir must name every swept key); not run")
+                log.error("%s failed: %s", case_name, reason)
+                membership.write(**entry, status="failed", reason=reason, written=False)
+                return CaseResult(case_name, "failed", reason, 0.0, 0, 0.0, math.nan)
+            membership.write(**entry, status="running", reason="", written=False)
+        res = None if run.overwrite else previous_result(out_dir, key, case_name, run.recording)
+        if res is not None:
+            log.info("%s: already %s with this config, sources and versions, skipped "
+                     "(overwrite=true reruns it)", case_name, res.status)
+        else:
+            clean_stale(out_dir)
+            res = _run(run, out_dir, case_name, sweep_coords, config_yaml, resolved, key)
+        if membership is not None:
+            written = (out_dir / "diagnostics.nc").exists() and not res.reason.startswith("WriteError")
+            membership.write(**entry, status=res.status, reason=res.reason, written=written)
+        return res
+    finally:
+        lock.release()
+
+
+def _run(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml: str, resolved: dict,
+         key: str) -> CaseResult:
+    """Run the case (run_case holds its lock); every file it writes is whole or absent."""
+    # What the folder held belongs to another config (or to a damaged attempt): this case replaces
+    # it, and a recording it will not write must not stay beside its diagnostics.
+    if not run.recording:
+        (out_dir / "particles.rrd").unlink(missing_ok=True)
     numba.set_num_threads(min(run.threads, numba.config.NUMBA_NUM_THREADS))
     records, times, snapshots = [], [], []
     status, reason, t_fail = "failed", "", math.nan
@@ -241,8 +290,17 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
         t_fail = solver.t if solver is not None else 0.0
         log.error("%s failed: %s\n%s", case_name, reason, traceback.format_exc())
     wall = time.perf_counter() - t_start
+    rec_attrs = {}
     if recording is not None:
-        recording.close(keep=True)
+        try:
+            recording.close(keep=True)
+            rrd = out_dir / "particles.rrd"
+            rec_attrs = dict(recording_frames=recording.frames, recording_bytes=rrd.stat().st_size,
+                             recording_sha256=file_sha256(rrd))
+        except Exception as e:  # noqa: BLE001 - a recording that cannot be written fails the case
+            (out_dir / "particles.rrd").unlink(missing_ok=True)
+            status, reason = "failed", f"WriteError: particles.rrd: {type(e).__name__}: {e}"
+            log.error("%s failed: %s", case_name, reason)
     attrs = dict(
         title=f"sphsweep diagnostics: {case_name}", Conventions="CF-1.10",
         status=status, reason=reason, t_fail=t_fail,
@@ -254,8 +312,10 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
         wall_catches=solver.wall_catches if solver is not None else 0,
         scenario=run.scene, model=run.model.name, viscosity=run.viscosity,
         sweep_coords=json.dumps(sweep_coords), case_dir=str(out_dir), config=config_yaml,
-        versions=json.dumps(versions()), git_revision=git_revision(), core_source=source_hash(),
-        threads=run.threads,
+        resolved=json.dumps(resolved, sort_keys=True), result_key=key,
+        sources_hash=sources_hash(), core_source=source_hash(),
+        versions=json.dumps(versions()), git_revision=git_revision(), threads=run.threads,
+        **rec_attrs,
     )
     if solver is not None and case.summarize is not None and records:
         try:
@@ -269,11 +329,17 @@ def run_case(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml
     if solver is not None:
         attrs.update({f"info_{k}": v for k, v in case.info.items() if isinstance(v, (int, float, str))})
     dims = case.coords if solver is not None else {}
-    if records:
-        ds = case_dataset(np.asarray(times), records, snapshots, attrs, dims)
-    else:
-        ds = case_dataset(np.zeros(0), [], [], attrs)
-    write_atomic(ds, out_dir / "diagnostics.nc")
+    try:
+        if records:
+            ds = case_dataset(np.asarray(times), records, snapshots, attrs, dims)
+        else:
+            ds = case_dataset(np.zeros(0), [], [], attrs)
+        write_atomic(ds, out_dir / "diagnostics.nc")
+    except Exception as e:  # noqa: BLE001 - a full disk, a vanished folder: the case failed
+        # No diagnostics.nc of an earlier config may stay to be taken for this case's result.
+        (out_dir / "diagnostics.nc").unlink(missing_ok=True)
+        status, reason = "failed", f"WriteError: diagnostics.nc: {type(e).__name__}: {e}"
+        log.error("%s failed: %s", case_name, reason)
     ke = records[-1]["kinetic_energy"] if records else math.nan
     return CaseResult(case_name, status, reason, solver.t if solver is not None else 0.0,
                       solver.step_count if solver is not None else 0, wall, ke)

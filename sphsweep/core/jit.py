@@ -1,16 +1,25 @@
 """The one jit policy of the core: every compiled function goes through `jit` or `pjit`.
 
 Decided once, here:
-- ``cache=True``: compiled code is stored on disk beside the sources (or under NUMBA_CACHE_DIR), so a
-  second process starts without compiling. numba writes its cache files under a temporary name and
-  renames them, so workers of a parallel sweep that start together at worst compile twice; they never
-  read half a file (tests/unit/test_jit_cache.py starts several processes at once on one cache dir).
 - ``fastmath`` without ``nnan``/``ninf``: the divergence guards test ``np.isfinite``, and the full
   fastmath set lets LLVM assume that never fails (tests/unit/test_solver.py::test_guard_non_finite).
-- The cache lives in a folder named after a hash of every source file of the core. numba checks
-  only the file of the function it loads, so a cached caller would keep running an old callee after
-  an edit or an upgrade; a new hash means a clean cache. The base folder is NUMBA_CACHE_DIR, else
-  $XDG_CACHE_HOME/sphsweep (else ~/.cache/sphsweep).
+  ``reassoc`` stays: without it the pair loops do not vectorise (the force pass at 10k particles,
+  2 threads: 1.14 ms with it, 2.73 ms without, measured in one run).
+- ``cache=True``, in a folder keyed by a hash of every source file of the core (numba checks only
+  the file of the function it loads, so a cached caller would keep running an old callee after
+  an edit; a new hash means a clean folder). The base folder is NUMBA_CACHE_DIR, else
+  $XDG_CACHE_HOME/sphsweep (else ~/.cache/sphsweep); if it cannot be written, a keyed folder under
+  the system's temporary folder; if none can, no cache at all, and one warning line. Never
+  numba's own fallback beside the sources (`__pycache__`), which no hash keys.
+- **Every process runs the cached code, never code compiled in-process.** With ``parallel`` and
+  ``reassoc`` together, the code numba runs right after compiling a pair loop and the code it
+  stores in the cache are two separately optimised copies of the parfor, which LLVM may
+  reassociate differently: they differ in the last bit (a dam case's accelerations by 2e-16
+  m/s² after 20 steps), and a splashing flow amplifies that (final kinetic energy 12.84 against
+  12.37 J/m at 6 s). So `ensure_cached` compiles in a child process (one at a time per cache
+  folder, under a file lock) and the caller then loads what the child stored: the first run of a
+  fresh checkout and every later one execute the same machine code
+  (tests/unit/test_jit_cache.py requires bit-identical diagnostics from both).
 - ``pjit`` adds ``parallel=True`` for the pair loops only; the thread count is numba's
   (``numba.set_num_threads``), chosen by the caller.
 """
@@ -18,17 +27,22 @@ Decided once, here:
 import functools
 import hashlib
 import os
+import subprocess
+import sys
+import tempfile
+import warnings
 from pathlib import Path
 
 import numba
 
 FASTMATH = frozenset({"nsz", "arcp", "contract", "afn", "reassoc"})
+# Set in the warm-up child (and by anyone who wants in-process compiles, e.g. to profile).
+NO_WARMUP_ENV = "SPHSWEEP_NO_WARMUP"
 
 
 @functools.lru_cache(maxsize=1)
 def source_hash() -> str:
-    """A hash of numba's version and this package's sources: it keys the cache folder, and the
-    app compares it before reusing a finished case's results."""
+    """A hash of numba's version and the core's sources: it keys the cache folder."""
     digest = hashlib.sha256(numba.__version__.encode())
     for path in sorted(Path(__file__).parent.glob("*.py")):
         digest.update(path.name.encode())
@@ -36,19 +50,44 @@ def source_hash() -> str:
     return digest.hexdigest()[:16]
 
 
-def _cache_dir() -> str:
+def _writable(folder: str) -> bool:
+    """True if folder exists (or can be made) and a file can be written in it."""
+    try:
+        os.makedirs(folder, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".write-test-"):
+            pass
+        return True
+    except OSError:
+        return False
+
+
+def _cache_dir() -> str | None:
+    """The keyed cache folder this process uses, or None (no cache; warned once)."""
+    key = "core-" + source_hash()
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "sphsweep")
-    return os.path.join(base, "core-" + source_hash())
+    first = os.path.join(base, key)
+    if _writable(first):
+        return first
+    uid = os.getuid() if hasattr(os, "getuid") else "user"
+    second = os.path.join(tempfile.gettempdir(), f"sphsweep-cache-{uid}", key)
+    if _writable(second):
+        warnings.warn(f"sphsweep: the numba cache folder {first} cannot be written; caching in "
+                      f"{second}", RuntimeWarning, stacklevel=2)
+        return second
+    warnings.warn(f"sphsweep: no writable numba cache folder ({first}, {second}): every process "
+                  "compiles the solver itself (about 90 s on 2 cores)", RuntimeWarning, stacklevel=2)
+    return None
 
 
 CACHE_DIR = _cache_dir()
-numba.config.CACHE_DIR = CACHE_DIR
+if CACHE_DIR is not None:
+    numba.config.CACHE_DIR = CACHE_DIR
 
 
 def jit(fn=None, **kwargs):
     """Compile `fn` in nopython mode with the project's cache and fastmath policy."""
-    opts = dict(cache=True, fastmath=set(FASTMATH), nogil=True)
+    opts = dict(cache=CACHE_DIR is not None, fastmath=set(FASTMATH), nogil=True)
     opts.update(kwargs)
     if fn is None:
         return lambda f: numba.njit(**opts)(f)
@@ -58,3 +97,41 @@ def jit(fn=None, **kwargs):
 def pjit(fn=None, **kwargs):
     """As `jit`, with ``parallel=True`` for loops written with ``numba.prange``."""
     return jit(fn, parallel=True, **kwargs)
+
+
+_WARM = {"done": False}
+
+
+def ensure_cached(entry) -> None:
+    """Before the first compiled call of this process: make sure the cache holds the core (compile
+    it in a child process if not), so that this process loads it instead of compiling it (see the
+    module notes: the copy compiled in-process may differ in the last bit from the cached one).
+
+    entry: a dispatcher whose cache index shows whether the core was compiled into this folder
+    (solver.advance, which links every pair loop). Without a cache, or in the warm-up child itself,
+    nothing is done.
+    """
+    if _WARM["done"] or CACHE_DIR is None or os.environ.get(NO_WARMUP_ENV):
+        return
+    _WARM["done"] = True
+    index = Path(entry._cache._cache_file._index_path)
+    if index.exists():
+        return
+    with open(os.path.join(CACHE_DIR, ".compile.lock"), "a") as lock:
+        try:
+            import fcntl
+
+            fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+        except ImportError:  # no flock (Windows): at worst two processes compile at once
+            pass
+        if index.exists():  # another process compiled it while this one waited
+            return
+        print(f"sphsweep: compiling the solver once into {CACHE_DIR} (about 90 s on 2 cores; later "
+              "runs load it in seconds)", file=sys.stderr, flush=True)
+        env = dict(os.environ, NUMBA_CACHE_DIR=os.path.dirname(CACHE_DIR), **{NO_WARMUP_ENV: "1"})
+        done = subprocess.run([sys.executable, "-m", "sphsweep.core.warmup"], env=env,
+                              capture_output=True, text=True)
+        if done.returncode != 0 or not index.exists():
+            tail = (done.stderr or done.stdout).strip().splitlines()[-1:] or ["no output"]
+            warnings.warn(f"sphsweep: the compile in a child process failed ({tail[0]}); compiling "
+                          "in this process", RuntimeWarning, stacklevel=2)

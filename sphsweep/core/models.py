@@ -108,7 +108,7 @@ MODELS: dict[str, Model] = {
         h_over_dx=1.75,  # Table 1: neighbour radius 1.75 × spacing, taken as the support radius
         length_scale=5.0,  # Table 1: width 5
         rho0=1.0,  # Table 1
-        gravity=9.81 / 1000.0,  # Table 1: −9.81/1000
+        gravity=0.00981,  # Table 1: −9.81/1000
         gas_k=5.0 / 1000.0,  # Table 1: k = width/1000
         clamp_pressure=False,
         av_alpha=0.0,

@@ -24,7 +24,7 @@ import numpy as np
 
 from .emitters import EENERGY, N_COLUMNS
 from .integrators import evaluate, gravity_at, leapfrog_step, paper_step, symplectic_euler_step, verlet_step
-from .jit import jit, pjit
+from .jit import ensure_cached, jit, pjit
 from .neighbours import Grid, make_grid
 from .params import INTEGRATORS, STATUS_REASONS, Params
 from .state import FLUID, Domain, Particles
@@ -250,6 +250,8 @@ class Solver:
         self.density_error = 0.0
         self.dt = params.dt
         start = time.perf_counter()
+        # Load the core from the cache, compiled in a child process if need be (jit.py: why).
+        ensure_cached(advance)
         self._prime()
         # Compile (or load from the cache) the stepping loop now, with no step taken, so that
         # wall_s counts stepping only and compile_s the rest (the work-precision benchmark).

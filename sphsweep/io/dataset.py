@@ -95,25 +95,81 @@ def find_cases(sweep_dir: Path) -> list[Path]:
     return sorted(p for p in Path(sweep_dir).rglob("diagnostics.nc"))
 
 
-def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
-    """Gather every case of a sweep into one dataset over (scenario, viscosity, …, time).
+def _placeholder(status: str, reason: str, case_dir: str) -> xr.Dataset:
+    """A case with no readable diagnostics (its write failed, its folder was refused): its status
+    and reason, so the sweep still shows it."""
+    return xr.Dataset(attrs=dict(status=status, reason=reason, case_dir=case_dir))
 
-    The dimensions are the keys in each case's `sweep_coords` attribute (scenario, viscosity, model
-    and whatever else was swept); per-case status, reason and run totals become variables over
-    them. Without dask: each file is loaded, given its coordinates and merged with an outer join.
+
+def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None = None) -> xr.Dataset:
+    """Gather the cases of a sweep into one dataset over (scenario, viscosity, …, time).
+
+    entries: the sweep's manifest (io/manifest.py): exactly those cases, each case folder once (two
+    jobs with equal values share one); a case whose diagnostics.nc is missing or unreadable is
+    kept as a failed case with the reason. None: every diagnostics.nc under sweep_dir (a folder
+    from before manifests, or one filled by hand); there an unreadable file is an error.
+    The dimensions are the keys of each case's coordinates (scenario, viscosity, model and
+    whatever else was swept); per-case status, reason and run totals become variables over them.
+    Without dask: each file is loaded, given its coordinates and merged with an outer join.
+    Two different case folders at the same coordinates are an error (ValueError naming both).
     """
-    paths = find_cases(sweep_dir)
-    if not paths:
-        raise FileNotFoundError(f"sweep_dir: no diagnostics.nc under {sweep_dir}")
-    parts, keys = [], []
-    for p in paths:
-        with xr.open_dataset(p, engine="netcdf4") as f:
-            ds = f.load()
-        coords = json.loads(ds.attrs["sweep_coords"])
+    sweep_dir = Path(sweep_dir)
+    parts, keys, dirs = [], [], []
+    if entries is None:
+        paths = find_cases(sweep_dir)
+        if not paths:
+            raise FileNotFoundError(f"sweep_dir: no diagnostics.nc under {sweep_dir}")
+        for p in paths:
+            try:
+                with xr.open_dataset(p, engine="netcdf4") as f:
+                    ds = f.load()
+                coords = json.loads(ds.attrs["sweep_coords"])
+            except Exception as e:  # noqa: BLE001
+                raise ValueError(f"{p} is unreadable ({type(e).__name__}: {e})") from None
+            parts.append((ds, coords))
+            dirs.append(str(p.parent))
+    else:
+        if not entries:
+            raise FileNotFoundError(f"sweep_dir: no case of this sweep registered under {sweep_dir}")
+        seen = {}
+        for e in entries:
+            # One case per folder: equal values (viscosity=1 and 1.0) are one case; a folder that
+            # was refused to a colliding case is reported under that case's own coordinates.
+            ident = (e.get("case_dir"), e.get("result_key"))
+            if ident in seen:
+                continue
+            seen[ident] = True
+            case_dir = sweep_dir / e["case_dir"]
+            ds = None
+            if e.get("written"):
+                try:
+                    with xr.open_dataset(case_dir / "diagnostics.nc", engine="netcdf4") as f:
+                        ds = f.load()
+                    if ds.attrs.get("result_key") != e.get("result_key"):
+                        ds = _placeholder("failed", f"{case_dir}/diagnostics.nc holds another "
+                                          "case's result (written after this case ended)", case_dir.name)
+                except Exception as err:  # noqa: BLE001
+                    ds = _placeholder("failed", f"{case_dir}/diagnostics.nc is unreadable "
+                                      f"({type(err).__name__}: {err})", case_dir.name)
+            if ds is None:
+                status = e.get("status", "failed")
+                ds = _placeholder("failed" if status in ("running", "completed", "diverged") else status,
+                                  e.get("reason") or "the case ended without writing diagnostics.nc",
+                                  case_dir.name)
+            parts.append((ds, e.get("coords", {})))
+            dirs.append(str(case_dir))
+    for _, coords in parts:
         for k in coords:
             if k not in keys:
                 keys.append(k)
-        parts.append((ds, coords))
+    where = {}
+    for (_, coords), d in zip(parts, dirs):
+        point = tuple(str(coords.get(k, "")) for k in keys)
+        if point in where and where[point] != d:
+            raise ValueError(f"two cases at the same coordinates "
+                             f"({', '.join(f'{k}={v}' for k, v in zip(keys, point))}): "
+                             f"{where[point]} and {d}")
+        where[point] = d
     combined = []
     for ds, coords in parts:
         ds = ds.drop_encoding()
@@ -170,7 +226,7 @@ def gather(sweep_dir: Path, out: Path | None = None) -> xr.Dataset:
             sweep = sweep.squeeze(k)
     keys = [k for k in keys if k in sweep.dims]
     sweep.attrs = {"title": "sphsweep gathered sweep", "sweep_dir": str(sweep_dir),
-                   "n_cases": len(paths), "dimensions": json.dumps(keys)}
+                   "n_cases": len(parts), "dimensions": json.dumps(keys)}
     if out is not None:
         for name in sweep.variables:
             if sweep[name].dtype.kind in "OU":

@@ -70,13 +70,29 @@ class Recording:
         self.frames += 1
 
     def close(self, keep: bool = True) -> None:
-        """Flush and finalise the file; rename it into place (or remove it when keep is False)."""
+        """Flush and finalise the file, check it, rename it into place (or remove it when keep is
+        False).
+
+        Rerun's writer reports no write error (a full disk, a file-size limit): the file is read
+        back, and one that lacks any logged frame is removed and an OSError raised, so a case never
+        counts a damaged recording as written (tests/pipeline/test_trust.py).
+        """
         self.rec.flush()
         self.rec.disconnect()
-        if keep:
-            os.replace(self.tmp, self.path)
-        elif self.tmp.exists():
-            self.tmp.unlink()
+        if not keep:
+            self.tmp.unlink(missing_ok=True)
+            return
+        try:
+            frames = len(particle_frames(self.tmp))
+        except Exception as e:  # noqa: BLE001 - an unreadable file is a failed write
+            frames, why = -1, f"{type(e).__name__}: {e}"
+        else:
+            why = ""
+        if frames != self.frames:
+            self.tmp.unlink(missing_ok=True)
+            raise OSError(f"{self.path.name} is incomplete: {max(frames, 0)} of {self.frames} frames "
+                          f"could be read back{' (' + why + ')' if why else ''}")
+        os.replace(self.tmp, self.path)
 
 
 def particle_frames(path: Path) -> list[tuple[int, int]]:

@@ -103,6 +103,26 @@ def spacing_for(n_particles: int, area: float, spacing: float | None, fit: float
     return fit / max(1, round(fit / dx))
 
 
+def size_estimate(dx: float, fit: float, n_fluid: float, tank: tuple[float, float] | None,
+                  model: Model) -> dict:
+    """What a scene will allocate, estimated before anything is built (floats: an infinite or
+    huge geometry gives inf, not an OverflowError): the spacing dx and the length it must fit
+    (model length), the fluid particles, and the wall particles of an open tank (width,
+    wall_height) as `tank_wall_positions` lays them. The app refuses a case that is too large or
+    too coarse with this, before any compute."""
+    n_wall = 0.0
+    if tank is not None and model.boundary == "wall_particles":
+        layers = math.ceil(model.h_over_dx)
+        width, height = tank
+        n_wall = layers * (width / dx + 2 * layers) + 2 * layers * height / dx
+    return dict(dx=dx, fit=fit, n_fluid=float(n_fluid), n_wall=float(n_wall))
+
+
+def estimated_spacing(n_particles: int, area: float, spacing: float | None) -> float:
+    """`spacing_for` before its fit to a whole number of spacings (model length)."""
+    return float(spacing) if spacing is not None else math.sqrt(area / n_particles)
+
+
 def particle_mass(model: Model, dx: float) -> float:
     """Summation density needs the lattice mass (ρ0 exactly at rest); continuity takes ρ0 dx²."""
     if model.density == "summation":

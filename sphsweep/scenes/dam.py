@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ..core.models import Model
-from .base import Case, lattice, spacing_for, tank_case
+from .base import Case, estimated_spacing, lattice, size_estimate, spacing_for, tank_case
 
 DEFAULTS = dict(
     n_particles=500,  # fluid particles (sets the spacing unless `spacing` is given)
@@ -43,3 +43,12 @@ def build(model: Model, mu: float, *, n_particles=500, spacing=None, column_widt
                   front_scale=math.sqrt(2 * model.gravity / a)),
         diagnostics=("front", "column_height"),
     )
+
+
+def size(model: Model, *, n_particles=500, spacing=None, column_width=0.25, column_height=0.5,
+         tank_width=1.0, **_) -> dict:
+    """The particles `build` will allocate (base.size_estimate), without building them."""
+    L = model.length_scale
+    a, H = column_width * L, column_height * L
+    dx = estimated_spacing(n_particles, a * H, spacing)
+    return size_estimate(dx, a, a * H / dx**2, (tank_width * L, 3 * L), model)

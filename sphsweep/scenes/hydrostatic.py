@@ -25,7 +25,7 @@ import numpy as np
 from ..core.integrators import gravity_at
 from ..core.models import Model
 from ..diagnostics import sph_interpolate
-from .base import Case, lattice, spacing_for, tank_case
+from .base import Case, estimated_spacing, lattice, size_estimate, spacing_for, tank_case
 
 DEFAULTS = dict(n_particles=400, spacing=None, depth=0.5, tank_width=0.5, ramp=1.0,
                 duration=4.0, output_every=0.05)
@@ -92,3 +92,12 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
                 hydrostatic_error_instant_max=float(np.nanmax(inst)),
                 hydrostatic_ringing=float(np.nanmax(np.nanstd(p, 0)) / ref),
                 error=float(np.nanmax(avg)), error_name="hydrostatic_error_max")
+
+
+def size(model: Model, *, n_particles=400, spacing=None, depth=0.5, tank_width=0.5, **_) -> dict:
+    """The particles `build` will allocate (base.size_estimate), without building them."""
+    L = model.length_scale
+    area = depth * tank_width * L * L
+    dx = estimated_spacing(n_particles, area, spacing)
+    return size_estimate(dx, min(tank_width, depth) * L, area / dx**2,
+                         (tank_width * L, 3 * depth * L), model)

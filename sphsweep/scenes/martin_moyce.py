@@ -27,7 +27,7 @@ from importlib import resources
 import numpy as np
 
 from ..core.models import Model
-from .base import Case, lattice, spacing_for, tank_case
+from .base import Case, estimated_spacing, lattice, size_estimate, spacing_for, tank_case
 
 DEFAULTS = dict(n_particles=2000, spacing=None, column_width=0.05715, tank_length=6.0,
                 duration=4.4, output_every=0.05)
@@ -120,3 +120,11 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
         out[f"front_error_points{suffix}"] = int(e.size)
     out.update(error=out["front_error_mean"], error_name="front_error_mean")
     return out
+
+
+def size(model: Model, *, n_particles=2000, spacing=None, column_width=0.05715, tank_length=6.0,
+         **_) -> dict:
+    """The particles `build` will allocate (base.size_estimate), without building them."""
+    a = column_width * model.length_scale
+    dx = estimated_spacing(n_particles, 2 * a * a, spacing)
+    return size_estimate(dx, a, 2 * a * a / dx**2, (tank_length * a, 3 * a), model)

@@ -31,7 +31,7 @@ from ..core.kernels import get_kernel, lattice_mass
 from ..core.models import Model, params
 from ..core.state import FLUID, WALL, Domain, Particles
 from ..diagnostics import sph_interpolate
-from .base import Case, block, lattice, plate_wall_positions, spacing_for
+from .base import Case, block, lattice, plate_wall_positions, estimated_spacing, size_estimate, spacing_for
 
 DEFAULTS = dict(n_particles=400, spacing=None, reynolds=1.0, speed=0.1, duration=1.0,
                 output_every=0.01)
@@ -117,3 +117,11 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
                if records else math.nan)
     out.update(error=out["profile_error_steady"], error_name="profile_error_steady")
     return out
+
+
+def size(model: Model, *, n_particles=400, spacing=None, **_) -> dict:
+    """The particles `build` will allocate: the L x L channel and its two plates of wall rows."""
+    L = model.length_scale
+    dx = estimated_spacing(n_particles, L * L, spacing)
+    n_wall = 2 * math.ceil(model.h_over_dx) * L / dx if model.boundary == "wall_particles" else 0.0
+    return dict(size_estimate(dx, L, (L / dx) ** 2, None, model), n_wall=n_wall)

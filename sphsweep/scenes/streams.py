@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ..core.models import Model
-from .base import Case, spacing_for, tank_case
+from .base import Case, estimated_spacing, size_estimate, spacing_for, tank_case
 
 FLUID_AREA = 0.125  # / L², as the dam's column
 
@@ -66,3 +66,10 @@ def build_multi(model: Model, mu: float, *, n_particles=500, spacing=None,
                   xs=tuple(nozzle_x), ys=tuple(nozzle_y), starts=tuple(start),
                   nozzle_width=nozzle_width, speed=speed, duration=duration,
                   output_every=output_every)
+
+
+def size(model: Model, *, n_particles=500, spacing=None, **_) -> dict:
+    """The particles `build_single` or `build_multi` will allocate (base.size_estimate)."""
+    L = model.length_scale
+    dx = estimated_spacing(n_particles, FLUID_AREA * L * L, spacing)
+    return size_estimate(dx, L, n_particles, (L, 3 * L), model)

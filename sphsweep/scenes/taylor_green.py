@@ -29,7 +29,7 @@ import numpy as np
 from ..core.eos import density_np
 from ..core.models import Model, params
 from ..core.state import FLUID, Domain, Particles
-from .base import Case, block, spacing_for
+from .base import Case, block, estimated_spacing, size_estimate, spacing_for
 
 DEFAULTS = dict(n_particles=2500, spacing=None, reynolds=100.0, speed=0.1, duration=1.0,
                 output_every=0.02)
@@ -118,3 +118,10 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
     out["velocity_l1_error_max"] = float(np.nanmax([r["velocity_l1_error"] for r in records]))
     out.update(error=out["ke_decay_rate_error"], error_name="ke_decay_rate_error")
     return out
+
+
+def size(model: Model, *, n_particles=2500, spacing=None, **_) -> dict:
+    """The particles `build` will allocate: the periodic L x L box, no walls."""
+    L = model.length_scale
+    dx = estimated_spacing(n_particles, L * L, spacing)
+    return size_estimate(dx, L, (L / dx) ** 2, None, model)
