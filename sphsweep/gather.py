@@ -25,8 +25,10 @@ def summary_table(sweep) -> tuple[str, list[tuple[str, str]]]:
         name = str(case["case_dir"].values) or "/".join(f"{k}={v}" for k, v in sel.items())
         label = "/".join(f"{v}" if k == "scenario" else f"{k}={v}" for k, v in sel.items())
         ke_last = float(ke.values[-1]) if ke.size else math.nan
+        steps = float(case["total_steps"])
         rows.append(f"{label[:48]:48s} {status:10s} {float(case['end_time_reached']):12.4g} "
-                    f"{int(case['total_steps']):8d} {float(case['total_wall_time']):9.2f} {ke_last:15.4g}")
+                    f"{'-' if math.isnan(steps) else int(steps):>8} {float(case['total_wall_time']):9.2f} "
+                    f"{ke_last:15.4g}")
         if status != "completed":
             bad.append((status, f"{label}: {status} ({case['reason'].values})"))
     return "\n".join([header] + rows), bad

@@ -25,7 +25,8 @@ from omegaconf import DictConfig, OmegaConf
 from ..io.manifest import ENV as SWEEP_ENV
 from ..io.manifest import Membership
 from .config import SWITCHES, ConfigError, validate
-from .run import CaseInterrupted, check_interrupted, install_signal_handlers, run_case
+from .run import (CaseInterrupted, check_interrupted, install_signal_handlers, received_signal,
+                  run_case)
 
 log = logging.getLogger("sphsweep")
 
@@ -142,9 +143,16 @@ def cli() -> None:
     preflight(sys.argv[1:])
     install_signal_handlers()
     try:
-        main()
-        # Under joblib the cases run in workers that finish what they started; say so anyway.
-        check_interrupted()
+        try:
+            main()
+            # Under joblib the cases run in workers that stop at their next output; say so anyway.
+            check_interrupted()
+        except (Exception, KeyboardInterrupt) as e:
+            # Interrupted, whatever the launcher made of it (a worker's CaseInterrupted handed back,
+            # joblib's error for a worker that died of the signal): an interruption, not a crash.
+            if received_signal() is not None and not isinstance(e, CaseInterrupted):
+                raise CaseInterrupted(received_signal()) from None
+            raise
     except CaseInterrupted as e:
         if PHASE["now"] == "gather":
             print(f"sphsweep: {e} while gathering the sweep: every case had ended; run "
@@ -161,6 +169,8 @@ def cli() -> None:
 
 @hydra.main(version_base="1.3", config_path=CONF, config_name="config")
 def main(cfg: DictConfig):
+    # In a launcher's worker process too: a stop signal ends the case at its next output.
+    install_signal_handlers()
     try:
         run = validate(cfg)
     except (ConfigError, ValueError) as e:

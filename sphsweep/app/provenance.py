@@ -26,14 +26,14 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parents[1]
 
 
-@functools.lru_cache(maxsize=1)
-def sources_hash() -> str:
-    """sha256 (16 hex digits) of every file of the sphsweep package: relative paths and bytes."""
+@functools.lru_cache(maxsize=4)
+def sources_hash(root: Path = PACKAGE) -> str:
+    """sha256 (16 hex digits) of every file of the sphsweep package (root): relative paths and bytes."""
     digest = hashlib.sha256()
-    for path in sorted(PACKAGE.rglob("*")):
+    for path in sorted(Path(root).rglob("*")):
         if not path.is_file() or "__pycache__" in path.parts or path.suffix in (".pyc", ".nbi", ".nbc"):
             continue
-        digest.update(str(path.relative_to(PACKAGE)).encode())
+        digest.update(str(path.relative_to(root)).encode())
         digest.update(b"\0")
         digest.update(path.read_bytes())
         digest.update(b"\0")

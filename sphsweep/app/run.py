@@ -51,8 +51,12 @@ class CaseInterrupted(BaseException):
         super().__init__(f"interrupted by signal {signum}")
         self.signum = signum
 
+    def __reduce__(self):
+        # A launcher's worker (joblib, submitit) hands it back to the launching process pickled.
+        return CaseInterrupted, (self.signum,)
 
-_SIGNAL = {"received": None}
+
+_SIGNAL = {"received": None, "installed": None}
 
 
 def install_signal_handlers() -> None:
@@ -64,6 +68,10 @@ def install_signal_handlers() -> None:
     signal while stopping restores the default behaviour.
     """
     import signal
+
+    if _SIGNAL.get("installed") == os.getpid():
+        return
+    _SIGNAL["installed"] = os.getpid()
 
     def handler(signum, frame):
         if _SIGNAL["received"] is not None:
@@ -79,6 +87,11 @@ def check_interrupted() -> None:
     """Raise CaseInterrupted if a stop signal has arrived."""
     if _SIGNAL["received"] is not None:
         raise CaseInterrupted(_SIGNAL["received"])
+
+
+def received_signal() -> int | None:
+    """The stop signal this process received, if any."""
+    return _SIGNAL["received"]
 
 
 def file_sha256(path: Path) -> str:

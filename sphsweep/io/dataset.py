@@ -158,6 +158,8 @@ def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None 
                                   case_dir.name)
             parts.append((ds, e.get("coords", {})))
             dirs.append(str(case_dir))
+    # scenario, viscosity and model first (they always stay dimensions), then the swept keys.
+    keys = ["scenario", "viscosity", "model"]
     for _, coords in parts:
         for k in coords:
             if k not in keys:

@@ -1,45 +1,85 @@
-"""numba's on-disk cache: safe when several processes start together, and used by the next one."""
+"""numba's on-disk cache: the first run of a fresh cache and every later one give bit-identical
+results; several processes may start together; a folder that cannot be written is never
+replaced by numba's own unkeyed one beside the sources."""
 
 import json
 import os
 import subprocess
 import sys
+import time
+from pathlib import Path
 
-SCRIPT = """
-import json, time
-t0 = time.perf_counter()
-from sphsweep.core.models import get_model
-from sphsweep.core.solver import Solver, advance
-from sphsweep.scenes import get_scene
-case = get_scene("dam").build(get_model("wcsph"), 0.25, n_particles=60, duration=0.05)
-s = Solver(case.particles, case.domain, case.params, case.emitters)
-r = s.run(case.end_time)
-hits = sum(advance.stats.cache_hits.values())
-misses = sum(advance.stats.cache_misses.values())
-print(json.dumps(dict(status=r.status, steps=r.steps, hits=hits, misses=misses,
-                      seconds=time.perf_counter() - t0)))
-"""
+import numpy as np
+import xarray as xr
+
+ROOT = Path(__file__).resolve().parents[2]
+# A Fig. 1 dam at its default 500 particles for 2 √(L/g): on ebc35c3 a run that compiled and a
+# run that loaded the cache parted at t = 0.08 s (1 ulp in the accelerations, then the splash).
+CASE = ["+scenario=dam", "viscosity=0.25", "scenario.duration=2", "scenario.output_every=0.1",
+        "recording=false", "progress=false", "snapshots=2"]
 
 
-def run_many(n, cache_dir):
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache_dir), NUMBA_NUM_THREADS="1")
-    procs = [subprocess.Popen([sys.executable, "-c", SCRIPT], env=env, stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True) for _ in range(n)]
-    outs = []
-    for p in procs:
-        out, err = p.communicate(timeout=900)
-        assert p.returncode == 0, err[-2000:]
-        outs.append(json.loads(out.strip().splitlines()[-1]))
-    return outs
+def start(cache_dir, out):
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(cache_dir), NUMBA_NUM_THREADS="1", HYDRA_FULL_ERROR="0")
+    return subprocess.Popen([sys.executable, "-m", "sphsweep", *CASE, f"hydra.run.dir={out}"],
+                            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def test_cache_is_safe_under_concurrent_cold_starts(tmp_path):
-    first = run_many(3, tmp_path)
-    assert all(o["status"] == "completed" for o in first)
-    # Same physics whichever process compiled: identical step counts.
-    assert len({o["steps"] for o in first}) == 1
-    later = run_many(1, tmp_path)[0]
-    assert later["hits"] >= 1 and later["misses"] == 0, later
-    assert later["steps"] == first[0]["steps"]
-    print("cold starts (s):", [round(o["seconds"], 1) for o in first], "cached start (s):",
-          round(later["seconds"], 2))
+def finish(proc):
+    out, err = proc.communicate(timeout=900)
+    assert proc.returncode == 0, err[-3000:]
+    return err
+
+
+def test_compile_then_load_gives_bit_identical_diagnostics(tmp_path):
+    cache = tmp_path / "cache"
+    # Two cold starts together on one empty cache folder (a parallel sweep's workers), then a
+    # third process that only loads.
+    t0 = time.perf_counter()
+    first = [start(cache, tmp_path / f"cold{k}") for k in range(2)]
+    errs = [finish(p) for p in first]
+    cold = time.perf_counter() - t0
+    # One of them compiled (in a child process, under the cache folder's lock), the other waited.
+    assert sum("compiling the solver once" in e for e in errs) == 1, errs
+    t0 = time.perf_counter()
+    later = start(cache, tmp_path / "warm")
+    assert "compiling" not in finish(later)
+    warm = time.perf_counter() - t0
+    runs = [xr.open_dataset(tmp_path / d / "diagnostics.nc").load() for d in ("cold0", "cold1", "warm")]
+    for ds in runs[1:]:
+        assert ds.attrs["steps"] == runs[0].attrs["steps"]
+        for name in runs[0].data_vars:
+            if name != "wall_time":
+                np.testing.assert_array_equal(ds[name].values, runs[0][name].values, err_msg=name)
+    print(f"cold starts together: {cold:.0f} s; a cached start: {warm:.1f} s")
+
+
+def _jit_probe(tmp_path, env_extra):
+    """Import the jit policy under env_extra, compile a function from a module in tmp_path;
+    return (its stderr, the CACHE_DIR it chose, the files numba wrote beside the module)."""
+    mod = tmp_path / "probe_mod.py"
+    mod.write_text("from sphsweep.core.jit import jit\n\n@jit\ndef f(x):\n    return x + 1.0\n")
+    code = ("import sys; sys.path.insert(0, %r); import probe_mod, sphsweep.core.jit as J; "
+            "probe_mod.f(1.0); print(J.CACHE_DIR)" % str(tmp_path))
+    env = dict(os.environ, **env_extra)
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    beside = [p.name for p in (tmp_path / "__pycache__").glob("*.nb*")] if (tmp_path / "__pycache__").exists() else []
+    return r.stderr, r.stdout.strip().splitlines()[-1], beside
+
+
+def test_unwritable_cache_falls_back_to_a_keyed_folder_or_none(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    # NUMBA_CACHE_DIR below a file cannot be made (root ignores permission bits; this it cannot).
+    err, chosen, beside = _jit_probe(tmp_path, {"NUMBA_CACHE_DIR": str(blocker / "cache"),
+                                                "TMPDIR": str(tmp_path / "tmp")})
+    assert chosen.startswith(str(tmp_path / "tmp")) and "/core-" in chosen, chosen
+    assert "cannot be written" in err and not beside
+    # Nothing writable at all: no cache, one warning line, and nothing beside the sources.
+    err, chosen, beside = _jit_probe(tmp_path, {"NUMBA_CACHE_DIR": str(blocker / "cache"),
+                                                "TMPDIR": str(blocker / "tmp")})
+    assert chosen == "None"
+    warning = [line for line in err.splitlines() if "no writable numba cache folder" in line]
+    assert len(warning) == 1, err
+    assert not beside, beside
