@@ -30,7 +30,6 @@ import os
 import subprocess
 import sys
 import tempfile
-import warnings
 from pathlib import Path
 
 import numba
@@ -61,6 +60,11 @@ def _writable(folder: str) -> bool:
         return False
 
 
+def _warn(message: str) -> None:
+    """One line on stderr (a Python warning would add the source line under it)."""
+    print(f"sphsweep: warning: {message}", file=sys.stderr, flush=True)
+
+
 def _cache_dir() -> str | None:
     """The keyed cache folder this process uses, or None (no cache; warned once)."""
     key = "core-" + source_hash()
@@ -72,11 +76,10 @@ def _cache_dir() -> str | None:
     uid = os.getuid() if hasattr(os, "getuid") else "user"
     second = os.path.join(tempfile.gettempdir(), f"sphsweep-cache-{uid}", key)
     if _writable(second):
-        warnings.warn(f"sphsweep: the numba cache folder {first} cannot be written; caching in "
-                      f"{second}", RuntimeWarning, stacklevel=2)
+        _warn(f"the numba cache folder {first} cannot be written; caching in {second}")
         return second
-    warnings.warn(f"sphsweep: no writable numba cache folder ({first}, {second}): every process "
-                  "compiles the solver itself (about 90 s on 2 cores)", RuntimeWarning, stacklevel=2)
+    _warn(f"no writable numba cache folder ({first}, {second}): every process compiles the solver "
+          "itself (about 90 s on 2 cores)")
     return None
 
 
@@ -133,5 +136,4 @@ def ensure_cached(entry) -> None:
                               capture_output=True, text=True)
         if done.returncode != 0 or not index.exists():
             tail = (done.stderr or done.stdout).strip().splitlines()[-1:] or ["no output"]
-            warnings.warn(f"sphsweep: the compile in a child process failed ({tail[0]}); compiling "
-                          "in this process", RuntimeWarning, stacklevel=2)
+            _warn(f"the compile in a child process failed ({tail[0]}); compiling in this process")

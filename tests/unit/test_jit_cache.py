@@ -54,13 +54,15 @@ def test_compile_then_load_gives_bit_identical_diagnostics(tmp_path):
     print(f"cold starts together: {cold:.0f} s; a cached start: {warm:.1f} s")
 
 
-def _jit_probe(tmp_path, env_extra):
-    """Import the jit policy under env_extra, compile a function from a module in tmp_path;
-    return (its stderr, the CACHE_DIR it chose, the files numba wrote beside the module)."""
+def _jit_probe(tmp_path, env_extra, tmp_dir):
+    """Import the jit policy under env_extra with tmp_dir as the system's temporary folder, compile
+    a function from a module in tmp_path; return (its stderr, the CACHE_DIR it chose, the files
+    numba wrote beside the module)."""
     mod = tmp_path / "probe_mod.py"
     mod.write_text("from sphsweep.core.jit import jit\n\n@jit\ndef f(x):\n    return x + 1.0\n")
-    code = ("import sys; sys.path.insert(0, %r); import probe_mod, sphsweep.core.jit as J; "
-            "probe_mod.f(1.0); print(J.CACHE_DIR)" % str(tmp_path))
+    code = ("import sys, tempfile; tempfile.gettempdir = lambda: %r; sys.path.insert(0, %r); "
+            "import probe_mod, sphsweep.core.jit as J; probe_mod.f(1.0); print(J.CACHE_DIR)"
+            % (str(tmp_dir), str(tmp_path)))
     env = dict(os.environ, **env_extra)
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
@@ -72,13 +74,13 @@ def test_unwritable_cache_falls_back_to_a_keyed_folder_or_none(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder")
     # NUMBA_CACHE_DIR below a file cannot be made (root ignores permission bits; this it cannot).
-    err, chosen, beside = _jit_probe(tmp_path, {"NUMBA_CACHE_DIR": str(blocker / "cache"),
-                                                "TMPDIR": str(tmp_path / "tmp")})
+    err, chosen, beside = _jit_probe(tmp_path, {"NUMBA_CACHE_DIR": str(blocker / "cache")},
+                                     tmp_path / "tmp")
     assert chosen.startswith(str(tmp_path / "tmp")) and "/core-" in chosen, chosen
     assert "cannot be written" in err and not beside
     # Nothing writable at all: no cache, one warning line, and nothing beside the sources.
-    err, chosen, beside = _jit_probe(tmp_path, {"NUMBA_CACHE_DIR": str(blocker / "cache"),
-                                                "TMPDIR": str(blocker / "tmp")})
+    err, chosen, beside = _jit_probe(tmp_path, {"NUMBA_CACHE_DIR": str(blocker / "cache")},
+                                     blocker / "tmp")
     assert chosen == "None"
     warning = [line for line in err.splitlines() if "no writable numba cache folder" in line]
     assert len(warning) == 1, err
