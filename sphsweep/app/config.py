@@ -303,10 +303,10 @@ def check_common(sc):
                           f"(at most {MAX_OUTPUTS:,} outputs a case)")
 
 
-def check_size(name: str, model: Model, sc, snapshots: int) -> None:
+def check_size(name: str, model: Model, sc, params: dict, snapshots: int) -> None:
     """Refuse, from the scene's own estimate and before anything is allocated, a case too large
-    for this machine, a spacing too coarse for the scene, or more snapshots than outputs."""
-    params = {f.name: getattr(sc, f.name) for f in fields(sc) if f.name != "name"}
+    for this machine, a spacing too coarse for the scene, or more snapshots than outputs.
+    params: the scene's parameters (sc's fields but its name)."""
     est = SCENES[name].size(model, **params)
     key, value = ("scenario.spacing", sc.spacing) if sc.spacing is not None else \
         ("scenario.n_particles", sc.n_particles)
@@ -423,23 +423,20 @@ def validate(cfg: DictConfig) -> RunConfig:
     sc.check()
     mc.check()
     at_least("snapshots", app.snapshots, 1)
-    check_size(name, mc.build(), sc, app.snapshots)
+    model = mc.build()
+    params = {f.name: getattr(sc, f.name) for f in fields(sc) if f.name != "name"}
+    check_size(name, model, sc, params, app.snapshots)
     v = app.viscosity
     if v is None:
-        model = mc.build()
-        v = SCENES[name].default_viscosity(model, **{f.name: getattr(sc, f.name) for f in fields(sc)
-                                                      if f.name != "name"})
+        v = SCENES[name].default_viscosity(model, **params)
     if not (math.isfinite(v) and 0.0 <= v <= 1e4):
         raise ConfigError("viscosity", v, "a dynamic viscosity from 0 to 1e4 (Pa·s)")
     at_least("record_every", app.record_every, 1)
     if not 1 <= app.threads <= 256:
         raise ConfigError("threads", app.threads, "1 to 256")
     one_of("inject_fault", app.inject_fault, FAULTS, allow_none=False)
-    params = {f.name: getattr(sc, f.name) for f in fields(sc) if f.name != "name"}
-    for k, val in params.items():
-        if isinstance(val, list):
-            params[k] = tuple(val)
-    return RunConfig(scene=name, scene_params=params, model=mc.build(), model_config=asdict(mc),
+    params = {k: tuple(val) if isinstance(val, list) else val for k, val in params.items()}
+    return RunConfig(scene=name, scene_params=params, model=model, model_config=asdict(mc),
                      viscosity=float(v), recording=bool(app.recording),
                      record_every=int(app.record_every), snapshots=int(app.snapshots),
                      threads=int(app.threads), overwrite=bool(app.overwrite),

@@ -152,9 +152,8 @@ def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None 
                     ds = _placeholder("failed", f"{case_dir}/diagnostics.nc is unreadable "
                                       f"({type(err).__name__}: {err})", case_dir.name)
             if ds is None:
-                status = e.get("status", "failed")
-                ds = _placeholder("failed" if status in ("running", "completed", "diverged") else status,
-                                  e.get("reason") or "the case ended without writing diagnostics.nc",
+                # No diagnostics: whatever the entry last said (running, or a write that failed).
+                ds = _placeholder("failed", e.get("reason") or "the case ended without writing diagnostics.nc",
                                   case_dir.name)
             parts.append((ds, e.get("coords", {})))
             dirs.append(str(case_dir))
