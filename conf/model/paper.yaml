@@ -22,6 +22,7 @@ wall_repulsion: 0.0
 av_alpha: 0.0
 delta: 0.0
 shifting: 0.0
+operators: standard
 no_slip: true
 wall_damp: 0.09             # Table 1
 floor_damp: 0.05            # Table 1

@@ -100,7 +100,7 @@ def _max_speed(v, kind, active):
 
 
 @pjit
-def _shift_arrays(x, grad_c, kind, active, coef, cap):
+def _shift_arrays(x, v, grad_c, grad_v, kind, active, coef, cap):
     for i in numba.prange(x.shape[0]):
         if active[i] and kind[i] == FLUID:
             sx = -coef * grad_c[i, 0]
@@ -111,17 +111,21 @@ def _shift_arrays(x, grad_c, kind, active, coef, cap):
                 sy *= cap / s
             x[i, 0] += sx
             x[i, 1] += sy
+            # The velocity field at the new position, to first order (Lind et al. 2012): a shift
+            # moves the particle, not the flow.
+            v[i, 0] += sx * grad_v[i, 0] + sy * grad_v[i, 1]
+            v[i, 1] += sx * grad_v[i, 2] + sy * grad_v[i, 3]
 
 
 @jit
 def shift(pa, prm, dt):
-    """Particle shifting after a step (terms/shifting.py): x −= A ĥ |v|max dt ∇C, at most 0.1 dx,
-    for the active fluid; wrapped on periodic axes, and the walls' backstop after it. Returns the
+    """Particle shifting after a step (terms/shifting.py): δr = −A ĥ |v|max dt ∇C, at most 0.1 dx,
+    x += δr and v += δr·∇v for the active fluid; wrapped on periodic axes, and the walls' backstop after it. Returns the
     backstop's catches; nothing is done when prm.shifting is 0."""
     if prm.shifting <= 0.0:
         return 0
     coef = prm.shifting * 0.5 * prm.h * _max_speed(pa.v, pa.kind, pa.active) * dt
-    _shift_arrays(pa.x, pa.grad_c, pa.kind, pa.active, coef, SHIFT_CAP * prm.dx)
+    _shift_arrays(pa.x, pa.v, pa.grad_c, pa.grad_v, pa.kind, pa.active, coef, SHIFT_CAP * prm.dx)
     if prm.periodic_x or prm.periodic_y:
         wrap_periodic(pa.x, pa.kind, pa.active, prm)
     return backstop(pa, prm)

@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass, field, replace
 
 from .kernels import get_kernel
-from .params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, KERNEL_SHAPES, PRESSURE_FORMS,
+from .params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS,
                      TIMESTEPS, VISCOSITY_FORMS, Params, code)
 from .state import Domain
 
@@ -62,6 +62,8 @@ class Model:
     # Particle shifting's A in D = A ĥ |v|max dt (2 is δ+-SPH's, Sun et al. 2017; terms/shifting.py).
     # Off until the accuracy ladders show where it pays (issue 15).
     shifting: float = 0.0
+    # standard | corrected: the bulk's pressure gradient and Laplacian (terms/correction.py).
+    operators: str = "standard"
     no_slip: bool = True
     wall_damp: float = 0.0
     floor_damp: float = 0.0
@@ -195,6 +197,7 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         wall_repulsion=model.wall_repulsion,
         delta=model.delta,
         shifting=model.shifting,
+        operators=code(OPERATORS, "operators", model.operators),
         integrator=code(INTEGRATORS, "integrator", model.integrator),
         boundary=code(BOUNDARIES, "boundary", model.boundary),
         no_slip=model.no_slip,

@@ -10,6 +10,8 @@ EOS = {"ideal_gas": 0, "tait": 1}
 # The kernels' shapes (kernels.py): Müller's poly6/spiky, or Wendland's C2 for W and ∇W alike.
 KERNEL_SHAPES = {"muller": 0, "wendland": 1}
 PRESSURE_FORMS = {"muller": 0, "momentum": 1}
+# standard: the pressure form and Morris's sum as they are; corrected: terms/correction.py in the bulk.
+OPERATORS = {"standard": 0, "corrected": 1}
 VISCOSITY_FORMS = {"none": 0, "muller": 1, "morris": 2}
 DENSITY_FORMS = {"summation": 0, "continuity": 1}
 INTEGRATORS = {"paper": 0, "symplectic_euler": 1, "leapfrog": 2, "verlet": 3}
@@ -61,6 +63,7 @@ class Params(NamedTuple):
     wall_repulsion: float  # short-range wall contact force, K / c0² (0 skips it)
     av_alpha: float  # Monaghan artificial viscosity α (0 skips it)
     delta: float  # δ-SPH density diffusion coefficient (continuity form only; 0 skips it)
+    operators: int  # OPERATORS code
     shifting: float  # particle shifting coefficient A of D = A ĥ |v|max dt (terms/shifting.py; 0 skips it)
     integrator: int
     boundary: int

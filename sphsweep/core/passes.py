@@ -25,8 +25,8 @@ from .kernels import kernel_gradient, kernel_weight, weight_shape
 from .neighbours import cell_coords, separation, stencil_range
 from .params import KERNEL_SHAPES
 from .state import FLUID
-from .terms import (artificial_viscosity, continuity, density_diffusion, pressure, shifting, viscosity,
-                    wall_contact)
+from .terms import (artificial_viscosity, continuity, correction, density_diffusion, pressure, shifting,
+                    viscosity, wall_contact)
 
 WENDLAND = KERNEL_SHAPES["wendland"]
 # viscosity codes (params.VISCOSITY_FORMS): 0 none, 1 muller, 2 morris
@@ -42,6 +42,9 @@ _repulsion = wall_contact.repulsion
 _divergence = continuity.divergence
 _diffusion = density_diffusion.molteni_colagrossi
 _concentration_gradient = shifting.concentration_gradient
+_moment = correction.moment
+_pressure_difference = correction.pressure_difference
+_solve = correction.solve
 SURFACE = shifting.SURFACE
 
 
@@ -58,6 +61,8 @@ class PairSwitches(NamedTuple):
     periodic: bool  # any periodic axis: minimum-image separations
     wendland: bool  # kernel shape: Wendland C2, else Müller's spiky
     shifting: bool  # ∇C and the free-surface test of particle shifting (with accelerations only)
+    # The bulk's corrected pressure gradient and Laplacian (terms/correction.py; accelerations only)
+    corrected: bool = False
 
 
 @pjit
@@ -121,7 +126,9 @@ def pair_pass(sw: PairSwitches):
     but not found by the stencil lies within 0.04 h of the kernel's edge, where Wendland's
     (h − r)³ gradient is under 10⁻⁴ of its peak.
     """
-    accel, momentum, visc, av, rep, cont, diffusion, periodic, wendland, shift = sw
+    accel, momentum, visc, av, rep, cont, diffusion, periodic, wendland, shift, corrected = sw
+    # The Shepard sum marks the free surface for shifting and for the corrected operators.
+    shepard = shift or corrected
     morris = visc == VISC_MORRIS
     pad = not periodic
     # A closed x axis has one range per stencil row; a loop over two would keep LLVM from
@@ -135,6 +142,7 @@ def pair_pass(sw: PairSwitches):
         # vectorises (tests/unit/test_forces.py holds every term to its numpy twin).
         x, v, a, rho, drho, p, mass, kind, nnb = pa.x, pa.v, pa.a, pa.rho, pa.drho, pa.p, pa.mass, pa.kind, pa.nnb
         grad_c = pa.grad_c
+        grad_v = pa.grad_v
         cw = prm.cw
         h = prm.h
         h2 = h * h
@@ -188,7 +196,7 @@ def pair_pass(sw: PairSwitches):
             vys[k] = v[j, 1] if accel else f * v[j, 1]
             r = rho[j]
             rhs[k] = r
-            if cont or shift:
+            if cont or shepard:
                 vos[k] = mass[j] / r
             fls[k] = f
             if accel:
@@ -219,6 +227,22 @@ def pair_pass(sw: PairSwitches):
             gcx = 0.0
             gcy = 0.0
             shep = 0.0
+            # corrected: the momentum form's pressure and Morris's sum apart (kept at a surface),
+            # the moment M_i and the difference-form sum (used in the bulk).
+            pmx = 0.0
+            pmy = 0.0
+            vsx = 0.0
+            vsy = 0.0
+            mxx = 0.0
+            mxy = 0.0
+            myy = 0.0
+            dpx = 0.0
+            dpy = 0.0
+            # shifting: Σ_j V_j (v_j − v_i) ⊗ ∇W_ij, for ∇v (terms/shifting.py)
+            txx = 0.0
+            txy = 0.0
+            tyx = 0.0
+            tyy = 0.0
             div = 0.0
             dif = 0.0
             cnt = 0.0
@@ -269,6 +293,17 @@ def pair_pass(sw: PairSwitches):
                                 fp = _momentum(mj, pi_rho2, prs_[kk])
                             else:
                                 fp = _muller_pressure(mj, pi_, pps_[kk], irhoi, irs_[kk])
+                            if corrected:
+                                pmx += fp * (gw * dx)
+                                pmy += fp * (gw * dy)
+                                fp = 0.0
+                                mxx_, mxy_, myy_ = _moment(vos_[kk], gw, dx, dy)
+                                mxx += mxx_
+                                mxy += mxy_
+                                myy += myy_
+                                dpx_, dpy_ = _pressure_difference(vos_[kk], pps_[kk] - pi_, gw, dx, dy)
+                                dpx += dpx_
+                                dpy += dpy_
                             if av:
                                 fp += _monaghan(mj, vxc * dx + vyc * dy, r2s, eta2, rhoi, rhs_[kk], av_coef)
                             ax += fp * (gw * dx)
@@ -280,8 +315,12 @@ def pair_pass(sw: PairSwitches):
                                     q = h - r
                                     q = q if q > 0.0 else 0.0
                                     fv = _muller_viscosity(mj, cl, inside, q, irhoi, irs_[kk], mu)
-                                ax += fv * (vxi - vxs_[kk])
-                                ay += fv * (vyi - vys_[kk])
+                                if corrected:
+                                    vsx += fv * (vxi - vxs_[kk])
+                                    vsy += fv * (vyi - vys_[kk])
+                                else:
+                                    ax += fv * (vxi - vxs_[kk])
+                                    ay += fv * (vyi - vys_[kk])
                             if rep:
                                 frep = _repulsion(r, inside, fj, rep_k, inv_dx)
                                 ax += frep * dx
@@ -291,18 +330,46 @@ def pair_pass(sw: PairSwitches):
                                 cx_, cy_ = _concentration_gradient(vos_[kk], gw, dx, dy)
                                 gcx += cx_
                                 gcy += cy_
+                                uxj = vxs_[kk] - vxi
+                                uyj = vys_[kk] - vyi
+                                txx += cx_ * uxj
+                                txy += cy_ * uxj
+                                tyx += cx_ * uyj
+                                tyy += cy_ * uyj
+                            if shepard:
                                 shep += vos_[kk] * kernel_weight(r, r2, inside, h, wendland)
                         if cont:
                             div += _divergence(vos_[kk], gw, vxc, vyc, dx, dy)
                             if diffusion:
                                 dif += _diffusion(fj, vos_[kk], rhoi, rhs_[kk], gw, r2, eta2, wendland)
             if accel:
+                full = True
+                if shepard:
+                    # Not at a free surface (terms/shifting.py, terms/correction.py: why).
+                    full = cw * (shep + vos[k] * w_self) >= SURFACE
+                if corrected:
+                    cpx, cpy, ok = _solve(mxx, mxy, myy, dpx, dpy)
+                    if full and ok:
+                        ax -= irhoi * cpx
+                        ay -= irhoi * cpy
+                        lap = 2.0 / (mxx + myy)
+                        ax += lap * vsx
+                        ay += lap * vsy
+                    else:
+                        ax += pmx + vsx
+                        ay += pmy + vsy
                 a[i, 0] = ax + gx
                 a[i, 1] = ay + gy
                 nnb[i] = int(cnt)
                 if shift:
-                    # Not at a free surface (terms/shifting.py: why).
-                    full = cw * (shep + vos[k] * w_self) >= SURFACE
+                    if corrected and full:
+                        # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
+                        txx, txy, _ok = _solve(mxx, mxy, myy, txx, txy)
+                        tyx, tyy, _ok = _solve(mxx, mxy, myy, tyx, tyy)
+                    grad_v[i, 0] = txx if full else 0.0
+                    grad_v[i, 1] = txy if full else 0.0
+                    grad_v[i, 2] = tyx if full else 0.0
+                    grad_v[i, 3] = tyy if full else 0.0
                     grad_c[i, 0] = gcx if full else 0.0
                     grad_c[i, 1] = gcy if full else 0.0
             if cont:

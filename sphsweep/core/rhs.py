@@ -26,7 +26,7 @@ from .boundary import wall_pressure
 from .eos import update_pressure
 from .jit import jit, pjit
 from .neighbours import build_grid, build_wet_grid
-from .params import BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, PRESSURE_FORMS
+from .params import BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS
 from .passes import PairSwitches, density_summation, pair_pass
 from .state import FLUID
 
@@ -68,6 +68,7 @@ def switches(prm) -> Switches:
             periodic=periodic,
             wendland=wendland,
             shifting=prm.shifting > 0.0,
+            corrected=prm.operators == OPERATORS["corrected"],
         ),
         # Only what the rate pass computes is on, so that runs that differ in other terms share it.
         rate=PairSwitches(accelerations=False, momentum=False, viscosity=0, av=False, rep=False,

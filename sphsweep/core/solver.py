@@ -145,6 +145,10 @@ def reorder(pa, order, n_grid):
         for k in range(n):
             arr[k, 0] = tmp[perm[k], 0]
             arr[k, 1] = tmp[perm[k], 1]
+    tmp4 = pa.grad_v.copy()
+    for k in range(n):
+        for c in range(4):
+            pa.grad_v[k, c] = tmp4[perm[k], c]
     for arr in (pa.rho, pa.drho, pa.p, pa.mass):
         tmp = arr.copy()
         for k in range(n):

@@ -59,6 +59,7 @@ class ParticleArrays(NamedTuple):
     nnb: np.ndarray
     x_prev: np.ndarray
     grad_c: np.ndarray
+    grad_v: np.ndarray
 
 
 @dataclass
@@ -82,6 +83,9 @@ class Particles:
     grad_c  (N, 2) float64  ∇C = Σ_j V_j ∇W_ij at the last force evaluation (1/m), the direction of
                             particle shifting (terms/shifting.py); 0 where shifting is off or at a
                             free surface
+    grad_v  (N, 4) float64  ∇v at the last force evaluation, (∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y) (1/s), with
+                            which shifting moves a particle's velocity along with it (v += δr·∇v);
+                            0 where shifting is off or at a free surface
     """
 
     x: np.ndarray
@@ -97,6 +101,7 @@ class Particles:
     nnb: np.ndarray = field(default=None)
     x_prev: np.ndarray = field(default=None)
     grad_c: np.ndarray = field(default=None)
+    grad_v: np.ndarray = field(default=None)
 
     def __post_init__(self):
         self.x = np.ascontiguousarray(self.x, dtype=np.float64).reshape(-1, 2)
@@ -114,6 +119,8 @@ class Particles:
         self.x_prev = self.x.copy() if self.x_prev is None else np.ascontiguousarray(self.x_prev)
         self.grad_c = (np.zeros((n, 2)) if self.grad_c is None
                        else np.ascontiguousarray(self.grad_c, np.float64).reshape(n, 2))
+        self.grad_v = (np.zeros((n, 4)) if self.grad_v is None
+                       else np.ascontiguousarray(self.grad_v, np.float64).reshape(n, 4))
 
     @property
     def n(self) -> int:
@@ -133,7 +140,8 @@ class Particles:
     def arrays(self) -> ParticleArrays:
         """The arrays as a `ParticleArrays` tuple (views, not copies)."""
         return ParticleArrays(self.x, self.v, self.a, self.rho, self.drho, self.p, self.mass,
-                              self.kind, self.active, self.pid, self.nnb, self.x_prev, self.grad_c)
+                              self.kind, self.active, self.pid, self.nnb, self.x_prev, self.grad_c,
+                              self.grad_v)
 
     def copy(self) -> "Particles":
         """A deep copy."""

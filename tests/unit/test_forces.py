@@ -16,8 +16,8 @@ from sphsweep.core.passes import PairSwitches, density_summation, pair_pass
 from sphsweep.core.rhs import switches
 from sphsweep.core.solver import Solver
 from sphsweep.core.state import FLUID, Domain, Particles
-from sphsweep.core.terms import (artificial_viscosity, continuity, density_diffusion, pressure, shifting,
-                                 viscosity, wall_contact)
+from sphsweep.core.terms import (artificial_viscosity, continuity, correction, density_diffusion, pressure,
+                                 shifting, viscosity, wall_contact)
 from sphsweep.scenes import get_scene
 
 DX = 0.02
@@ -66,18 +66,37 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     v_rest = st.v[i] - np.where(wall_j[:, None], 0.0, st.v[j])
     v_ghost = st.v[i] - st.v[j]
     form = pressure.momentum_np if sw.momentum else pressure.muller_np
-    acc = form(m_j, st.p[i], st.p[j], rho_i, rho_j, grad)
+    pres = np.zeros((st.n, 2))
+    np.add.at(pres, i, form(m_j, st.p[i], st.p[j], rho_i, rho_j, grad))
+    visc = np.zeros((st.n, 2))
+    acc = np.zeros_like(xij)
     if sw.av:
         acc += artificial_viscosity.monaghan_np(m_j, v_rest, xij, rho_i, rho_j, prm.av_alpha,
                                                 prm.c0, prm.h, grad)
     if sw.viscosity == 2:
-        acc += viscosity.morris_np(m_j, v_ghost, xij, rho_i, rho_j, prm.mu, prm.h, grad)
+        np.add.at(visc, i, viscosity.morris_np(m_j, v_ghost, xij, rho_i, rho_j, prm.mu, prm.h, grad))
     elif sw.viscosity == 1:
         lap = terms.viscosity_laplacian_np(np.linalg.norm(xij, axis=1), prm.h)
-        acc += viscosity.muller_np(m_j, v_ghost, rho_i, rho_j, prm.mu, lap)
+        np.add.at(visc, i, viscosity.muller_np(m_j, v_ghost, rho_i, rho_j, prm.mu, lap))
     if sw.rep:
         acc += wall_contact.repulsion_np(xij, wall_j, prm.wall_repulsion * prm.c0**2, prm.dx)
-    a = np.zeros((st.n, 2))
+    # Full kernel support (self included): where shifting moves and the corrected operators apply.
+    w = (terms.wendland_np if sw.wendland else terms.poly6_np)
+    kernel_sum = st.mass / st.rho * w(0.0, prm.h)
+    np.add.at(kernel_sum, i, m_j / rho_j * w(np.linalg.norm(xij, axis=1), prm.h))
+    full = kernel_sum >= shifting.SURFACE
+    inv_m = None
+    if sw.corrected:
+        mom = np.zeros((st.n, 2, 2))
+        np.add.at(mom, i, correction.moment_np(m_j, rho_j, xij, grad))
+        dp = np.zeros((st.n, 2))
+        np.add.at(dp, i, correction.pressure_difference_np(m_j, rho_j, st.p[i], st.p[j], grad))
+        tr = np.trace(mom, axis1=1, axis2=2)
+        ok = full & (np.linalg.det(mom) > 1e-3 * 0.25 * tr**2) & (tr > 0)
+        inv_m = np.linalg.inv(np.where(ok[:, None, None], mom, np.eye(2)))
+        pres = np.where(ok[:, None], -np.einsum("nab,nb->na", inv_m, dp) / st.rho[:, None], pres)
+        visc = np.where(ok[:, None], visc * (2.0 / np.where(ok, tr, 1.0))[:, None], visc)
+    a = pres + visc
     np.add.at(a, i, acc)
     a[st.fluid] += g
     div = np.zeros(st.n)
@@ -91,16 +110,19 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
             exact=sw.wendland))
         drho += prm.delta * prm.h * prm.c0 * dif
     nnb = np.bincount(i, minlength=st.n)
-    grad_c = None
+    grad_c = grad_v = None
     if sw.shifting:
-        # ∇C = Σ V_j ∇W_ij, kept where the kernel sum (self included) shows a full support.
-        w = (terms.wendland_np if sw.wendland else terms.poly6_np)
+        # ∇C = Σ V_j ∇W_ij and ∇v = Σ V_j (v_j − v_i) ⊗ ∇W_ij (times M⁻¹ when corrected), kept where
+        # the kernel support is full.
         gc = np.zeros((st.n, 2))
         np.add.at(gc, i, shifting.concentration_gradient_np(m_j, rho_j, grad))
-        kernel_sum = st.mass / st.rho * w(0.0, prm.h)
-        np.add.at(kernel_sum, i, m_j / rho_j * w(np.linalg.norm(xij, axis=1), prm.h))
-        grad_c = np.where((kernel_sum >= shifting.SURFACE)[:, None], gc, 0.0)
-    return a, drho, nnb, grad_c
+        grad_c = np.where(full[:, None], gc, 0.0)
+        t = np.zeros((st.n, 2, 2))
+        np.add.at(t, i, shifting.velocity_gradient_np(m_j, rho_j, -v_ghost, grad))
+        if inv_m is not None:
+            t = np.einsum("nac,ncb->nab", t, inv_m)
+        grad_v = np.where(full[:, None], t.reshape(-1, 4), 0.0)
+    return a, drho, nnb, grad_c, grad_v
 
 
 def compiled_pass(st, domain, prm, sw, g=(0.0, 0.0)):
@@ -123,6 +145,9 @@ SWITCHES = [
     PairSwitches(True, True, 1, False, True, True, True, False, False, False),
     PairSwitches(True, True, 2, True, True, True, False, False, False, False),
     PairSwitches(True, False, 1, False, False, False, False, False, False, False),
+    # The corrected operators, with and without shifting (its ∇v then corrected too).
+    PairSwitches(True, True, 2, True, True, True, True, False, True, True, True),
+    PairSwitches(True, True, 2, False, False, True, False, False, True, False, True),
 ]
 
 
@@ -137,7 +162,7 @@ def test_force_pass_matches_the_term_twins(scene, mu, sw):
         # Müller's spiky gradient and Laplacian constants with the shape (the state is wcsph's).
         cw, cg, cl = get_kernel("muller2d").coefficients(prm.h)
         prm = prm._replace(cw=cw, cg=cg, cl=cl, kernel_shape=KERNEL_SHAPES["muller"])
-    want_a, want_drho, want_n, want_gc = twin(st, domain, prm, sw, g=(0.0, -1.0))
+    want_a, want_drho, want_n, want_gc, want_gv = twin(st, domain, prm, sw, g=(0.0, -1.0))
     got = compiled_pass(st, domain, prm, sw, g=(0.0, -1.0))
     fl = st.fluid
     assert np.abs(want_a[fl]).max() > 0
@@ -153,6 +178,8 @@ def test_force_pass_matches_the_term_twins(scene, mu, sw):
         # The dam's free surface is not shifted; the channel has none.
         assert 0 < moved < fl.sum() if scene == "dam" else moved == fl.sum()
         np.testing.assert_allclose(got.grad_c[fl], want, rtol=0, atol=1e-10 * np.abs(want).max())
+        np.testing.assert_allclose(got.grad_v[fl], want_gv[fl], rtol=0,
+                                   atol=1e-10 * np.abs(want_gv[fl]).max())
 
 
 @pytest.mark.parametrize("scene, mu", [("dam", 0.25), ("poiseuille", 300.0)])
@@ -168,7 +195,7 @@ def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu):
     moved.x[fl] -= back * moved.v[fl]
     periodic = domain.periodic_x or domain.periodic_y
     sw = PairSwitches(False, True, 0, False, False, True, True, periodic, True, False)
-    _, ref, _, _ = twin(moved, domain, prm, sw)
+    _, ref, _, _, _ = twin(moved, domain, prm, sw)
     assert np.abs(ref[fl]).max() > 0
     grid = Grid(make_grid(domain, prm.h, 3 * prm.h), st.n)
     pa = st.arrays()

@@ -4,7 +4,9 @@ and clumping at stagnation points (the Lagrangian lattice that a Taylor–Green 
 
     ∇C_i = Σ_j (m_j/ρ_j) ∇W_ij  (1/m),   δr_i = −D ∇C_i,   D = A ĥ |v|max dt  (m²),   ĥ = h/2
 
-applied after the step (integrators.shift), at most 0.1 dx a step. Free surface: a particle whose
+applied after the step (integrators.shift), at most 0.1 dx a step, with the velocity carried along,
+v_i += δr_i·∇v_i (Lind et al. 2012; ∇v_i = Σ_j V_j (v_j − v_i) ⊗ ∇W_ij, corrected by M_i⁻¹ of
+terms/correction.py with the corrected operators), since a shift moves the particle, not the flow. Free surface: a particle whose
 kernel support is not full, Σ_j (m_j/ρ_j) W_ij < 0.95 (j = i included; walls count, so a wall does
 not make a surface), is not shifted, since ∇C there points into the fluid and the shift would push
 the surface outward. D takes the fluid's largest speed, not each particle's own (Lind's and
@@ -34,3 +36,8 @@ def concentration_gradient(vol, gw, dx, dy):
 def concentration_gradient_np(mj, rhoj, grad):
     """The twin over pairs: (m_j/ρ_j) ∇W_ij (P, 2)."""
     return (mj / rhoj)[:, None] * grad
+
+
+def velocity_gradient_np(mj, rhoj, vji, grad):
+    """The twin over pairs: (m_j/ρ_j) (v_j − v_i) ⊗ ∇W_ij (P, 2, 2) (1/s), for vji = v_j − v_i."""
+    return (mj / rhoj)[:, None, None] * np.einsum("pa,pb->pab", vji, grad)

@@ -1,0 +1,63 @@
+"""Corrected operators in the bulk (model.operators = "corrected"): a pressure gradient exact for
+linear fields and a viscous Laplacian exact for quadratic ones, on any particle arrangement.
+
+    M_i = Σ_j V_j ∇W_ij ⊗ x_ji                       (dimensionless 2 × 2, symmetric; V = m/ρ, m²)
+    ∇p_i = M_i⁻¹ Σ_j V_j (p_j − p_i) ∇W_ij           (Bonet & Lok 1999; Pa/m)
+    a_i = −∇p_i / ρ_i                               (m/s²)
+    (∇²v)_i = (2 / tr M_i) · Morris's sum            (Fatehi & Manzari 2011's renormalisation, scalar form)
+
+Why: on a lattice at h = 2.5 dx, Σ_j V_j ∇W_ij ⊗ x_ji = 0.966 I for Wendland C2, so the standard
+gradient and Morris's Laplacian are 3.4 % short however fine the spacing; M_i⁻¹ makes the
+gradient of p = a·x exact and tr M_i / 2 is Morris's Laplacian of |x|²/2 over its exact value 2.
+The difference form (p_j − p_i) has no force from a uniform pressure, so it has no tensile
+instability where p < 0 (the δ+-SPH tensile-instability control, Sun et al. 2017, uses it there),
+and it does not regularise the particles either: use it with particle shifting (terms/shifting.py).
+It does not conserve momentum exactly; the error is that of the gradient, second order in dx
+for smooth fields (Negi & Ramachandran 2022).
+
+Free surface: where the kernel support is not full (the Shepard sum Σ_j V_j W_ij < 0.95, the same
+test as shifting's) M_i is ill-conditioned and the gradient of a field that stops at the surface is
+not what holds a surface together; there the standard momentum form and Morris's sum are kept.
+Walls count as neighbours (with their extrapolated pressure and ghost velocity), so a wall is not a
+surface.
+"""
+
+import numpy as np
+
+from ..jit import jit
+
+
+@jit(inline="always")
+def moment(vol, gw, dx, dy):
+    """The (xx, xy, yy) entries of V_j ∇W_ij ⊗ x_ji for ∇W_ij = gw x_ij, x_ij = (dx, dy) (m)."""
+    c = -vol * gw
+    return c * dx * dx, c * dx * dy, c * dy * dy
+
+
+@jit(inline="always")
+def pressure_difference(vol, dp, gw, dx, dy):
+    """V_j (p_j − p_i) ∇W_ij as (x, y) (Pa/m) for dp = p_j − p_i (Pa)."""
+    c = vol * dp * gw
+    return c * dx, c * dy
+
+
+@jit(inline="always")
+def solve(mxx, mxy, myy, bx, by):
+    """M⁻¹ b for the symmetric M, and whether M is invertible (det > 10⁻³ of tr²/4, its value at
+    an isotropic support); (bx, by, False) otherwise."""
+    det = mxx * myy - mxy * mxy
+    tr = mxx + myy
+    if det > 1e-3 * 0.25 * tr * tr and tr > 0.0:
+        inv = 1.0 / det
+        return (myy * bx - mxy * by) * inv, (mxx * by - mxy * bx) * inv, True
+    return bx, by, False
+
+
+def moment_np(mj, rhoj, xij, grad):
+    """The twin over pairs: V_j ∇W_ij ⊗ x_ji (P, 2, 2)."""
+    return (mj / rhoj)[:, None, None] * np.einsum("pa,pb->pab", grad, -xij)
+
+
+def pressure_difference_np(mj, rhoj, pi, pj, grad):
+    """The twin over pairs: V_j (p_j − p_i) ∇W_ij (P, 2)."""
+    return (mj / rhoj * (pj - pi))[:, None] * grad
