@@ -154,6 +154,25 @@ def pjit(fn=None, **kwargs):
 _WARMED: set = set()
 
 
+def variant_key(payload: str, source_dir: str | None = None, cpu: tuple | None = None) -> str:
+    """The marker key of a variant (its switch tuple's JSON) compiled from source_dir for cpu.
+
+    numba files a cached function under its source folder's path and checks the CPU it was built
+    for: a marker left by another checkout of the same sources, or by another node's CPU, says
+    nothing about this one's (a second checkout then compiled in-process, and its first run
+    differed in the last bits from the cached code's, measured). The key holds both.
+    """
+    where = (source_dir or os.path.dirname(os.path.abspath(__file__)), cpu or _cpu_key())
+    return hashlib.sha256((payload + repr(where)).encode()).hexdigest()[:16]
+
+
+def _cpu_key() -> tuple:
+    """The target numba compiles for here (triple, CPU name, features): part of its cache key."""
+    from numba.core.registry import cpu_target
+
+    return tuple(cpu_target.target_context.codegen().magic_tuple())
+
+
 def ensure_cached(variant) -> None:
     """Before a variant's first compiled call in this process: make sure the cache holds it (compile
     it in a child process if not), so that this process loads it instead of compiling it (see the
@@ -166,7 +185,7 @@ def ensure_cached(variant) -> None:
     if CACHE_DIR is None or os.environ.get(NO_WARMUP_ENV):
         return
     payload = json.dumps(variant)
-    key = hashlib.sha256(payload.encode()).hexdigest()[:16]
+    key = variant_key(payload)
     if key in _WARMED:
         return
     _WARMED.add(key)

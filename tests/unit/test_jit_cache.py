@@ -106,3 +106,15 @@ def test_variants_of_one_factory_have_distinct_names():
     rhs = {make_rhs(switches(params(get_model(m), dx=0.05, mu=0.25, domain=dom, expected_speed=1.0)))
            .py_func.__qualname__ for m in ("wcsph", "paper")}
     assert len(rhs) == 2, rhs
+
+
+def test_a_compile_marker_belongs_to_one_checkout_and_one_cpu():
+    """numba's cache is per source folder and CPU: a marker made by another checkout of the same
+    sources, or on another CPU, must not stop this one from compiling in the child."""
+    from sphsweep.core.jit import _cpu_key, variant_key
+
+    here = variant_key("[1, 2]")
+    assert here == variant_key("[1, 2]")
+    assert here != variant_key("[1, 3]")
+    assert here != variant_key("[1, 2]", source_dir="/elsewhere/sphsweep/core")
+    assert here != variant_key("[1, 2]", cpu=_cpu_key()[:1] + ("another-cpu",) + _cpu_key()[2:])
