@@ -260,7 +260,7 @@ def _run(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml: st
         if run.recording:
             from ..io.recording import Recording
 
-            recording = Recording(out_dir / "particles.rrd", case, case_name,
+            recording = Recording(out_dir / "particles.rrd", case, sweep_coords,
                                   stride=run.record_every,
                                   speed_scale=case.info["expected_speed"])
         every = case.output_every
