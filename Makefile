@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT ?= outputs/fig1
 
-.PHONY: venv test validate accuracy fig1 stress bench bench-speed bench-neighbours clean
+.PHONY: venv test test-slurm validate accuracy fig1 stress bench bench-speed bench-neighbours clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,6 +18,19 @@ venv: $(STAMP)
 ## test: create the environment, install, run the default test suite (under 10 min on 2 cores)
 test: $(STAMP)
 	$(PY) -m pytest
+
+## test-slurm: the SLURM preset on a one-node SLURM this machine starts (tests/pipeline/test_slurm.py).
+##   Needs root and, when SLURM is missing, apt-get (Debian/Ubuntu): it installs slurmctld, slurmd,
+##   slurm-client and munge. The daemons run from a temporary folder on ports of their own.
+SLURM_TOOLS := munged slurmctld slurmd sbatch sinfo scontrol
+test-slurm: $(STAMP)
+	@[ "$$(id -u)" = 0 ] || { echo "test-slurm: needs root (slurmd starts the jobs)"; exit 1; }
+	@for t in $(SLURM_TOOLS); do command -v $$t >/dev/null || missing=1; done; \
+	if [ -n "$$missing" ]; then \
+		command -v apt-get >/dev/null || { echo "test-slurm: SLURM is missing and there is no apt-get: install slurmctld, slurmd, slurm-client and munge"; exit 1; }; \
+		apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q slurmctld slurmd slurm-client munge; \
+	fi
+	SPHSWEEP_REQUIRE_SLURM=1 $(PY) -m pytest -m slurm tests/pipeline/test_slurm.py
 
 ## validate: the slow validation suite
 validate: $(STAMP)
