@@ -97,6 +97,10 @@ def stability_map(sweep_dir: Path, sweep: xr.Dataset | None = None) -> xr.Datase
                 sweep = f.load()
         else:
             sweep = gather(sweep_dir, nc)
+    if "model" not in sweep.dims:
+        # A one-model sweep keeps model as a scalar coordinate (io/dataset.gather); a map is per
+        # scene × model, so here it is a dimension again.
+        sweep = sweep.expand_dims("model").transpose("scenario", "viscosity", "model", ...)
     dims = list(sweep["status"].dims)
     shape = [sweep.sizes[d] for d in dims]
     coords = {d: sweep[d].values for d in dims}
@@ -247,13 +251,8 @@ def write_map(sweep_dir: Path, sweep: xr.Dataset | None = None) -> list[Path]:
 
     sweep_dir = Path(sweep_dir)
     ds = stability_map(sweep_dir, sweep)
-    enc = ds.copy()
-    for name in enc.variables:
-        if enc[name].dtype.kind in "OU":
-            enc[name] = enc[name].astype(str)
-            enc[name].encoding = {"dtype": str}
     out = sweep_dir / "stability_map.nc"
-    write_atomic(enc, out)
+    write_atomic(ds, out)  # text as char arrays, as every file the project writes
     paths = [out]
     for s in np.atleast_1d(ds["scenario"].values):
         for m in np.atleast_1d(ds["model"].values):

@@ -315,7 +315,7 @@ def _run(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml: st
             status, reason = "failed", f"WriteError: particles.rrd: {type(e).__name__}: {e}"
             log.error("%s failed: %s", case_name, reason)
     attrs = dict(
-        title=f"sphsweep diagnostics: {case_name}", Conventions="CF-1.10",
+        title=f"sphsweep diagnostics: {case_name}",  # Conventions: io/dataset.py
         status=status, reason=reason, t_fail=t_fail,
         t_end_reached=solver.t if solver is not None else 0.0,
         steps=solver.step_count if solver is not None else 0,

@@ -4,6 +4,12 @@ A case's `diagnostics.nc` holds its diagnostics on `time` (an exact grid k · ev
 particle positions and speeds on (snapshot, particle), and global attributes: the resolved config
 (YAML), versions, the case's coordinates in the sweep, and its status. Files are written to a
 temporary name and renamed, so a killed case never leaves a file that looks complete.
+
+Both files follow CF-1.8 (the newest version cfchecker 4.1 checks; nothing of 1.9–1.10 is used):
+every variable has a long_name and, where it has a dimension, units (UDUNITS strings; "1" for
+ratios, counts and indices); cf_xarray finds `time` as the T axis (TIME_ATTRS says how); text is
+written as char arrays (CF 2.2 has no variable-length strings). tests/pipeline/test_cf.py runs
+cfchecker and cf_xarray on both.
 """
 
 import json
@@ -16,6 +22,24 @@ import xarray as xr
 from ..diagnostics import SUMMARIES, VARIABLES
 
 STATUSES = ("completed", "diverged", "failed")
+CONVENTIONS = "CF-1.8"
+# Simulated seconds from the start of the run. CF's time coordinate (axis T, standard_name time)
+# needs a reference date ("s since ...") and a calendar: a simulation has neither, xarray would turn
+# such a time into dates, and cfchecker rejects axis T without them. So `time` is a plain
+# coordinate in s, and its long_name "time" is what cf_xarray finds the T axis by (ds.cf["T"]).
+TIME_ATTRS = {"long_name": "time", "units": "s",
+              "comment": "simulated time since the start of the run (no reference date, no calendar)"}
+
+# What the units attributes mean, by model (core/models.py): the labels are SI for both, and
+# `paper` computes with the report's Table 1 numbers as they are, in the same SI reading.
+UNIT_SYSTEMS = {
+    "wcsph": "SI: lengths in m, times in s, densities in kg m-3, masses and energies per unit "
+             "depth (2D), dynamic viscosity in Pa s; the fluid is water",
+    "paper": "the report's Table 1 gives numbers without units; the paper model computes with "
+             "them unchanged, times in s and densities in kg m-3 (core/models.py), so its values "
+             "are SI for that system: a tank 5 m wide, g = 0.00981 m s-2, rest density 1 kg m-3, "
+             "mu in Pa s. It is not water: a paper and a wcsph case at equal mu are different flows",
+}
 
 
 def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], attrs: dict,
@@ -25,8 +49,7 @@ def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], 
     dims: the coordinates of array-valued diagnostics, {dim: (values, long_name, units)}.
     """
     data = {}
-    coords = {"time": xr.Variable("time", np.asarray(times, dtype=float),
-                                  {"long_name": "simulated time", "units": "s"})}
+    coords = {"time": xr.Variable("time", np.asarray(times, dtype=float), dict(TIME_ATTRS))}
     for dim, (values, long_name, units) in (dims or {}).items():
         coords[dim] = xr.Variable(dim, np.asarray(values, dtype=float),
                                   {"long_name": long_name, "units": units})
@@ -58,12 +81,17 @@ def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], 
         data["particle_speed"] = xr.Variable(("snapshot", "particle"), pad("speed"),
                                              {"long_name": "fluid particle speed", "units": "m s-1"})
         coords["snapshot"] = xr.Variable("snapshot", np.arange(len(snapshots)),
-                                         {"long_name": "snapshot index"})
-        coords["particle"] = xr.Variable("particle", np.arange(n), {"long_name": "fluid particle (by id)"})
+                                         {"long_name": "snapshot index (its time: snapshot_time)",
+                                          "units": "1"})
+        coords["particle"] = xr.Variable("particle", np.arange(n),
+                                         {"long_name": "fluid particle (by id)", "units": "1"})
         data["snapshot_time"] = xr.Variable("snapshot", np.array([s["t"] for s in snapshots]),
                                               {"long_name": "time of the snapshot", "units": "s"})
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update({k: _attr(v) for k, v in attrs.items()})
+    ds.attrs["Conventions"] = CONVENTIONS
+    if attrs.get("model") in UNIT_SYSTEMS:
+        ds.attrs["comment"] = f"units (model {attrs['model']}): {UNIT_SYSTEMS[attrs['model']]}"
     return ds
 
 
@@ -78,10 +106,24 @@ def _attr(v):
     return v
 
 
+def _is_text(v: xr.Variable) -> bool:
+    if v.dtype.kind in "US":
+        return True
+    return v.dtype.kind == "O" and all(isinstance(x, str) for x in np.asarray(v.values).ravel())
+
+
 def write_atomic(ds: xr.Dataset, path: Path) -> None:
-    """Write ds to path through a temporary file in the same folder and a rename."""
+    """Write ds to path through a temporary file in the same folder and a rename.
+
+    Text variables are written as char arrays with a `<name>_nchar` dimension (CF 2.2 has no
+    netCDF string type; cfchecker 4.1 rejects it and then crashes); xarray reads them back as text.
+    """
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    ds = ds.copy()
+    for name, v in ds.variables.items():
+        if _is_text(v):
+            v.encoding = {"dtype": "S1", "char_dim_name": f"{name}_nchar"}
     try:
         ds.to_netcdf(tmp, engine="netcdf4")
         os.replace(tmp, path)
@@ -108,8 +150,10 @@ def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None 
     jobs with equal values share one); a case whose diagnostics.nc is missing or unreadable is
     kept as a failed case with the reason. None: every diagnostics.nc under sweep_dir (a folder
     from before manifests, or one filled by hand); there an unreadable file is an error.
-    The dimensions are the keys of each case's coordinates (scenario, viscosity, model and
-    whatever else was swept); per-case status, reason and run totals become variables over them.
+    The dimensions are the keys of each case's coordinates: scenario and viscosity always, model
+    and every other key only where the sweep has more than one value of it (one value is a scalar
+    coordinate: `ds.sel(scenario="dam", viscosity=0.25)` is then one case, with nothing to squeeze);
+    per-case status, reason and run totals become variables over them.
     Without dask: each file is loaded, given its coordinates and merged with an outer join.
     Two different case folders at the same coordinates are an error (ValueError naming both).
     """
@@ -157,7 +201,7 @@ def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None 
                                   case_dir.name)
             parts.append((ds, e.get("coords", {})))
             dirs.append(str(case_dir))
-    # scenario, viscosity and model first (they always stay dimensions), then the swept keys.
+    # scenario, viscosity and model first, then the swept keys.
     keys = ["scenario", "viscosity", "model"]
     for _, coords in parts:
         for k in coords:
@@ -171,7 +215,7 @@ def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None 
                              f"({', '.join(f'{k}={v}' for k, v in zip(keys, point))}): "
                              f"{where[point]} and {d}")
         where[point] = d
-    combined = []
+    combined, models = [], set()
     for ds, coords in parts:
         ds = ds.drop_encoding()
         info = {
@@ -179,27 +223,16 @@ def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None 
             "reason": ds.attrs.get("reason", ""),
             "case_dir": str(Path(ds.attrs.get("case_dir", "")).name),
         }
-        ds = ds.assign({k: xr.Variable((), v) for k, v in info.items()})
-        ds = ds.assign(total_steps=xr.Variable((), float(ds.attrs.get("steps", np.nan))),
-                       total_wall_time=xr.Variable((), float(ds.attrs.get("wall_s", np.nan)),
-                                                   {"units": "s"}),
-                       end_time_reached=xr.Variable((), float(ds.attrs.get("t_end_reached", np.nan)),
-                                                    {"units": "s"}),
-                       total_particle_steps=xr.Variable((), float(ds.attrs.get("particle_steps", np.nan))),
-                       wall_catches=xr.Variable((), float(ds.attrs.get("wall_catches", np.nan)),
-                                                {"long_name": "fluid particles the wall backstop put back"}),
-                       stepping_wall_time=xr.Variable((), float(ds.attrs.get("stepping_wall_s", np.nan)),
-                                                      {"long_name": "wall time spent stepping (compile apart)", "units": "s"}),
-                       compile_time=xr.Variable((), float(ds.attrs.get("compile_s", np.nan)),
-                                                {"long_name": "JIT compile or cache load before the first step", "units": "s"}),
-                       n_fluid=xr.Variable((), float(ds.attrs.get("info_n_fluid", np.nan))),
-                       spacing=xr.Variable((), float(ds.attrs.get("info_dx", np.nan)),
-                                           {"long_name": "particle spacing", "units": "m"}))
-        # A validation scene's summary errors become variables over the sweep's dimensions.
-        ds = ds.assign({k: xr.Variable((), float(ds.attrs[k]), {"long_name": doc})
+        ds = ds.assign({k: xr.Variable((), v, CASE_VARIABLES[k][1]) for k, v in info.items()})
+        ds = ds.assign({k: xr.Variable((), float(ds.attrs.get(attr, np.nan)), a)
+                        for k, (attr, a) in CASE_VARIABLES.items() if k not in info})
+        # A validation scene's summary errors (ratios, all of them) become variables over the sweep's dimensions.
+        ds = ds.assign({k: xr.Variable((), float(ds.attrs[k]), {"long_name": doc, "units": "1"})
                         for k, doc in SUMMARIES.items() if k in ds.attrs})
         if "error_name" in ds.attrs:
-            ds = ds.assign(error_name=xr.Variable((), str(ds.attrs["error_name"])))
+            ds = ds.assign(error_name=xr.Variable((), str(ds.attrs["error_name"]),
+                                                  {"long_name": "the name of the scene's headline error"}))
+        models.add(str(coords.get("model", "")))
         ds.attrs = {}
         combined.append(ds)
     # Each case is one point of the (scenario, viscosity, …) grid. The cases are stacked along a
@@ -220,18 +253,80 @@ def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None 
     for k in ("status", "reason", "case_dir", "error_name"):
         if k in sweep:
             sweep[k] = sweep[k].fillna("").astype(str)
-    # A key set on the command line but not swept (one value in every case) is kept as a scalar
-    # coordinate, not a dimension of length 1; scenario, viscosity and model always stay dimensions.
-    for k in keys[3:]:
+    # A key with one value in every case (model in a one-model sweep, a key set on the command line
+    # but not swept) is kept as a scalar coordinate, not a dimension of length 1 every selection
+    # would have to squeeze; scenario and viscosity, the axes of the Fig. 1 grid, always stay
+    # dimensions. analysis/stability_maps.py puts model back as a dimension for its maps.
+    for k in keys[2:]:
         if sweep.sizes[k] == 1:
             sweep = sweep.squeeze(k)
+    for k in keys:
+        sweep[k].attrs.update(_key_attrs(k, sweep[k], models))
     keys = [k for k in keys if k in sweep.dims]
-    sweep.attrs = {"title": "sphsweep gathered sweep", "sweep_dir": str(sweep_dir),
-                   "n_cases": len(parts), "dimensions": json.dumps(keys)}
+    sweep.attrs = {"title": "sphsweep gathered sweep", "Conventions": CONVENTIONS,
+                   "sweep_dir": str(sweep_dir), "n_cases": len(parts), "dimensions": json.dumps(keys)}
     if out is not None:
         for name in sweep.variables:
             if sweep[name].dtype.kind in "OU":
                 sweep[name] = sweep[name].astype(str)
-                sweep[name].encoding = {"dtype": str}
         write_atomic(sweep, out)
     return sweep
+
+
+# Per-case variables of the sweep: name -> (the case's attribute, attributes); status, reason and
+# case_dir are text, the others numbers.
+CASE_VARIABLES = {
+    "status": ("status", {"long_name": "how the case ended: completed, diverged or failed "
+                                       "(empty: no case at this point of the grid)"}),
+    "reason": ("reason", {"long_name": "why the case diverged or failed"}),
+    "case_dir": ("case_dir", {"long_name": "the case's folder in the sweep folder"}),
+    "total_steps": ("steps", {"long_name": "time steps taken", "units": "1"}),
+    "total_wall_time": ("wall_s", {"long_name": "wall-clock time of the case", "units": "s"}),
+    "end_time_reached": ("t_end_reached", {"long_name": "simulated time reached", "units": "s"}),
+    "total_particle_steps": ("particle_steps", {"long_name": "fluid particle updates: active "
+                                                "fluid particles summed over the steps", "units": "1"}),
+    "wall_catches": ("wall_catches", {"long_name": "fluid particles the wall backstop put back",
+                                      "units": "1"}),
+    "stepping_wall_time": ("stepping_wall_s", {"long_name": "wall time spent stepping (compile apart)",
+                                               "units": "s"}),
+    "compile_time": ("compile_s", {"long_name": "JIT compile or cache load before the first step",
+                                   "units": "s"}),
+    "n_fluid": ("info_n_fluid", {"long_name": "fluid particles of the case (a stream's: all it "
+                                              "will emit)", "units": "1"}),
+    "spacing": ("info_dx", {"long_name": "particle spacing", "units": "m"}),
+}
+
+# Units of the numeric model fields (core/models.py) in the SI reading of UNIT_SYSTEMS, for a swept
+# model.<field>; every field not listed is a ratio, a factor, a count or a switch ("1").
+# tests/pipeline/test_cf.py holds this table to the Model dataclass.
+MODEL_FIELD_UNITS = {"length_scale": "m", "rho0": "kg m-3", "gravity": "m s-2", "gas_k": "m2 s-2",
+                     "v_max": "m s-1", "dt": "s"}
+
+
+def _key_attrs(key: str, values: xr.DataArray, models: set) -> dict:
+    """long_name and units of the sweep coordinate `key` (a key of the cases' sweep_coords)."""
+    if key == "scenario":
+        return {"long_name": "scene (sphsweep/scenes)"}
+    if key == "model":
+        return {"long_name": "model preset (sphsweep/core/models.py)"}
+    if key == "viscosity":
+        note = "; ".join(f"model={m}: {UNIT_SYSTEMS[m]}" for m in sorted(models) if m in UNIT_SYSTEMS)
+        return {"long_name": "dynamic viscosity mu", "units": "Pa s", "comment": note}
+    # Any other key is the config key with its dots as underscores (main.sweep_coords).
+    group, _, field = key.partition("_")
+    dotted = f"{group}.{field}" if group in ("scenario", "model") else key
+    out = {"long_name": f"config key {dotted}"}
+    if values.dtype.kind not in "iuf":
+        return out  # a name or a list as text: a label, no units
+    if group == "scenario":
+        # The scenes' parameters are in units of L and of their time unit (scenes/), that is ratios,
+        # except the spacing, in the model's length unit.
+        out["units"] = "m" if field == "spacing" else "1"
+        if field != "spacing":
+            out["comment"] = "a scene parameter: a count, or in the scene's units (lengths over L, times over its time unit)"
+    elif group == "model":
+        out["units"] = MODEL_FIELD_UNITS.get(field, "1")
+    elif key in ("snapshots", "record_every", "threads", "recording", "overwrite", "progress",
+                 "expect_divergence"):
+        out["units"] = "1"
+    return out

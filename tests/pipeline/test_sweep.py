@@ -106,11 +106,12 @@ def test_recording_holds_every_frame_and_particle(sweep):
 def test_sweep_dataset(sweep):
     d, r = sweep
     ds = xr.open_dataset(d / "sweep.nc")
-    assert list(ds["status"].dims) == ["scenario", "viscosity", "model"]
+    # One model: a scalar coordinate, not a dimension of length 1 (io/dataset.gather).
+    assert list(ds["status"].dims) == ["scenario", "viscosity"] and ds["model"].item() == "wcsph"
     assert sorted(ds["scenario"].values.tolist()) == ["dam", "single_stream"]  # not truncated
     assert ds["viscosity"].values.tolist() == [0.25, 2.5]
     assert (ds["status"].values == "completed").all()
-    assert ds["kinetic_energy"].dims == ("scenario", "viscosity", "model", "time")
+    assert ds["kinetic_energy"].dims == ("scenario", "viscosity", "time")
     for name in ("fig1_snapshots.png", "kinetic_energy.png", "dam_front.png"):
         assert (d / name).stat().st_size > 10_000
     assert "completed" in r.stdout and "final KE" in r.stdout
@@ -132,7 +133,7 @@ def test_failing_case_is_recorded_and_others_complete(tmp_path):
     assert r.returncode != 0
     assert "did not complete" in r.stderr and "inject_fault=raise" in r.stderr
     ds = xr.open_dataset(tmp_path / "sweep.nc")
-    status = ds["status"].sel(model="wcsph")
+    status = ds["status"]
     assert (status.sel(inject_fault="none").values == "completed").all()
     assert (status.sel(inject_fault="raise").values == "failed").all()
     assert "deliberate failure" in str(ds["reason"].sel(inject_fault="raise").values)
