@@ -344,7 +344,8 @@ def _run(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml: st
     dims = case.coords if solver is not None else {}
     try:
         if records:
-            ds = case_dataset(np.asarray(times), records, snapshots, attrs, dims)
+            ds = case_dataset(np.asarray(times), records, snapshots, attrs, dims,
+                              emitters=case.emitters)
         else:
             ds = case_dataset(np.zeros(0), [], [], attrs)
         write_atomic(ds, out_dir / "diagnostics.nc")

@@ -19,10 +19,15 @@ STATUSES = ("completed", "diverged", "failed")
 
 
 def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], attrs: dict,
-                 dims: dict | None = None) -> xr.Dataset:
+                 dims: dict | None = None, emitters: np.ndarray | None = None) -> xr.Dataset:
     """A case's dataset from its output records (one dict of diagnostics per time).
 
     dims: the coordinates of array-valued diagnostics, {dim: (values, long_name, units)}.
+    emitters: the case's emitter table (n_nozzles, core.emitters.N_COLUMNS) after the run, or None;
+    its nozzles' centre, width, opening time and the time of the last row they poured become
+    `nozzle_x`, `nozzle_y`, `nozzle_width` (m), `nozzle_start` and `nozzle_stop` (s; NaN while a
+    nozzle still had particles to pour at the end) on a `nozzle` dimension, so figures can draw
+    the nozzles from the data.
     """
     data = {}
     coords = {"time": xr.Variable("time", np.asarray(times, dtype=float),
@@ -62,6 +67,22 @@ def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], 
         coords["particle"] = xr.Variable("particle", np.arange(n), {"long_name": "fluid particle (by id)"})
         data["snapshot_time"] = xr.Variable("snapshot", np.array([s["t"] for s in snapshots]),
                                               {"long_name": "time of the snapshot", "units": "s"})
+    if emitters is not None and len(emitters):
+        from ..core.emitters import ENEXT, EREMAIN, ESPACING, ESPEED, ESTART, EWIDTH, EX, EY
+
+        table = np.asarray(emitters, dtype=float)
+        # emit() moves a nozzle's next-row time on by one row interval after each row it pours.
+        stop = np.where(table[:, EREMAIN] <= 0, table[:, ENEXT] - table[:, ESPACING] / table[:, ESPEED],
+                        np.nan)
+        coords["nozzle"] = xr.Variable("nozzle", np.arange(len(table)),
+                                       {"long_name": "nozzle index", "units": "1"})
+        for name, values, long_name, units in (
+                ("nozzle_x", table[:, EX], "nozzle centre x", "m"),
+                ("nozzle_y", table[:, EY], "nozzle centre y", "m"),
+                ("nozzle_width", table[:, EWIDTH], "nozzle width", "m"),
+                ("nozzle_start", table[:, ESTART], "time the nozzle opens", "s"),
+                ("nozzle_stop", stop, "time the nozzle poured its last row", "s")):
+            data[name] = xr.Variable("nozzle", values.copy(), {"long_name": long_name, "units": units})
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update({k: _attr(v) for k, v in attrs.items()})
     return ds
@@ -194,7 +215,9 @@ def gather(sweep_dir: Path, out: Path | None = None, entries: list[dict] | None 
                                                 {"long_name": "JIT compile or cache load before the first step", "units": "s"}),
                        n_fluid=xr.Variable((), float(ds.attrs.get("info_n_fluid", np.nan))),
                        spacing=xr.Variable((), float(ds.attrs.get("info_dx", np.nan)),
-                                           {"long_name": "particle spacing", "units": "m"}))
+                                           {"long_name": "particle spacing", "units": "m"}),
+                       tank_width=xr.Variable((), float(ds.attrs.get("info_tank_width", np.nan)),
+                                              {"long_name": "inner width of the tank", "units": "m"}))
         # A validation scene's summary errors become variables over the sweep's dimensions.
         ds = ds.assign({k: xr.Variable((), float(ds.attrs[k]), {"long_name": doc})
                         for k, doc in SUMMARIES.items() if k in ds.attrs})
