@@ -105,8 +105,9 @@ def _gather_and_report(sweep_dir: Path, expect_divergence, sweep_id, manifest) -
         print(f"sphsweep.analysis.gather: error: {e}", file=sys.stderr)
         return 2
     figures = []
-    drawers = [lambda: plots.snapshots_grid(sweep, sweep_dir / "fig1_snapshots.png"),
+    drawers = [lambda: plots.snapshot_figures(sweep, sweep_dir),
                lambda: plots.kinetic_energy(sweep, sweep_dir / "kinetic_energy.png"),
+               lambda: plots.density_error(sweep, sweep_dir / "density_error.png"),
                lambda: plots.dam_front(sweep, sweep_dir / "dam_front.png"),
                lambda: plots.validation_figures(sweep, sweep_dir)]
     for draw in drawers:

@@ -111,8 +111,16 @@ def test_sweep_dataset(sweep):
     assert ds["viscosity"].values.tolist() == [0.25, 2.5]
     assert (ds["status"].values == "completed").all()
     assert ds["kinetic_energy"].dims == ("scenario", "viscosity", "model", "time")
-    for name in ("fig1_snapshots.png", "kinetic_energy.png", "dam_front.png"):
+    # Two of the three Fig. 1 scenes: their rows in snapshots.png, no fig1_snapshots.png
+    # (tests/unit/test_plots.py checks what each figure holds).
+    for name in ("snapshots.png", "kinetic_energy.png", "density_error.png", "dam_front.png"):
         assert (d / name).stat().st_size > 10_000
+    assert not (d / "fig1_snapshots.png").exists()
+    # Where the stream's nozzle is, for the figures to draw it: scenes/streams.py's default, in m.
+    noz = ds.sel(model="wcsph")
+    np.testing.assert_allclose(noz["nozzle_x"].sel(scenario="single_stream").values, [[0.3], [0.3]])
+    np.testing.assert_allclose(noz["nozzle_y"].sel(scenario="single_stream").values, [[0.6], [0.6]])
+    assert np.isnan(noz["nozzle_x"].sel(scenario="dam").values).all()
     assert "completed" in r.stdout and "final KE" in r.stdout
 
 
