@@ -43,10 +43,15 @@ UNIT_SYSTEMS = {
 
 
 def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], attrs: dict,
-                 dims: dict | None = None) -> xr.Dataset:
+                 dims: dict | None = None, emitters: np.ndarray | None = None) -> xr.Dataset:
     """A case's dataset from its output records (one dict of diagnostics per time).
 
     dims: the coordinates of array-valued diagnostics, {dim: (values, long_name, units)}.
+    emitters: the case's emitter table (n_nozzles, core.emitters.N_COLUMNS) after the run, or None;
+    its nozzles' centre, width, opening time and the time of the last row they poured become
+    `nozzle_x`, `nozzle_y`, `nozzle_width` (m), `nozzle_start` and `nozzle_stop` (s; NaN while a
+    nozzle still had particles to pour at the end) on a `nozzle` dimension, so figures can draw
+    the nozzles from the data.
     """
     data = {}
     coords = {"time": xr.Variable("time", np.asarray(times, dtype=float), dict(TIME_ATTRS))}
@@ -87,6 +92,22 @@ def case_dataset(times: np.ndarray, records: list[dict], snapshots: list[dict], 
                                          {"long_name": "fluid particle (by id)", "units": "1"})
         data["snapshot_time"] = xr.Variable("snapshot", np.array([s["t"] for s in snapshots]),
                                               {"long_name": "time of the snapshot", "units": "s"})
+    if emitters is not None and len(emitters):
+        from ..core.emitters import ENEXT, EREMAIN, ESPACING, ESPEED, ESTART, EWIDTH, EX, EY
+
+        table = np.asarray(emitters, dtype=float)
+        # emit() moves a nozzle's next-row time on by one row interval after each row it pours.
+        stop = np.where(table[:, EREMAIN] <= 0, table[:, ENEXT] - table[:, ESPACING] / table[:, ESPEED],
+                        np.nan)
+        coords["nozzle"] = xr.Variable("nozzle", np.arange(len(table)),
+                                       {"long_name": "nozzle index", "units": "1"})
+        for name, values, long_name, units in (
+                ("nozzle_x", table[:, EX], "nozzle centre x", "m"),
+                ("nozzle_y", table[:, EY], "nozzle centre y", "m"),
+                ("nozzle_width", table[:, EWIDTH], "nozzle width", "m"),
+                ("nozzle_start", table[:, ESTART], "time the nozzle opens", "s"),
+                ("nozzle_stop", stop, "time the nozzle poured its last row", "s")):
+            data[name] = xr.Variable("nozzle", values.copy(), {"long_name": long_name, "units": units})
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update({k: _attr(v) for k, v in attrs.items()})
     ds.attrs["Conventions"] = CONVENTIONS
@@ -294,6 +315,7 @@ CASE_VARIABLES = {
     "n_fluid": ("info_n_fluid", {"long_name": "fluid particles of the case (a stream's: all it "
                                               "will emit)", "units": "1"}),
     "spacing": ("info_dx", {"long_name": "particle spacing", "units": "m"}),
+    "tank_width": ("info_tank_width", {"long_name": "inner width of the tank", "units": "m"}),
 }
 
 # Units of the numeric model fields (core/models.py) in the SI reading of UNIT_SYSTEMS, for a swept
