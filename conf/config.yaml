@@ -20,11 +20,15 @@ record_every: 1      # log every k-th output frame to the recording
 snapshots: 4         # particle snapshots kept in diagnostics.nc, evenly over the run
 threads: 1           # numba threads per case (parallel sweeps: one per case is best)
 overwrite: false     # rerun cases already completed with the same config (default: skip them)
-progress: true       # progress bar per case (a log line every 10 % when not on a terminal)
+progress: true       # a progress bar per case (off a terminal: a log line at most every 10 s)
 inject_fault: none   # testing only: none | raise | diverge
 expect_divergence: false  # a diverged case is a result, not a failure (+experiment=stability sets it)
 
 hydra:
+  help:
+    # python -m sphsweep --help: scenes, models, experiments and every key with its units, read
+    # from where each is defined (sphsweep/app/help.py); +scenario=NAME --help: that scene's keys.
+    template: ${sphsweep_help:${scenario.name},${model.name}}
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
   sweep:
@@ -40,5 +44,8 @@ hydra:
         item_sep: ","
         exclude_keys: [scenario, experiment]
   callbacks:
+    # A single run's bad input refused before its output folder is made (none is left behind).
+    refuse:
+      _target_: sphsweep.app.callbacks.RefuseBadInput
     gather:
       _target_: sphsweep.app.callbacks.GatherOnMultirunEnd

@@ -6,7 +6,7 @@
 # (model.safety=0.5). Types and ranges: sphsweep/app/config.py (ModelConfig); what each value
 # means and why it was chosen: sphsweep/core/models.py (Model). tests/unit/test_model_presets.py
 # holds this file equal to the core's preset `MODELS["wcsph"]`.
-name: wcsph
+name: wcsph                 # the preset these values start from (model=NAME picks it)
 kernel: wendland2d          # wendland2d | muller2d | report3d
 eos: tait                   # tait | ideal_gas
 density: continuity         # continuity | summation
@@ -33,9 +33,9 @@ floor_damp: 0.0             # clamp_damp only
 v_max: 0.0                  # speed cap (m s-1), 0 = none
 velocity_damp: 1.0          # clamp_damp only
 dt: 0.0                     # fixed step (s); with timestep=adaptive only the first guess (0: derived)
-cfl: 0.125                  # per support radius
-visc_number: 0.03125
-force_number: 0.177
+cfl: 0.125                  # CFL limit: dt <= cfl h / (c + |v|max), h the support radius
+visc_number: 0.03125        # viscous limit: dt <= visc_number h^2 / nu, nu = mu / rho0
+force_number: 0.177         # force limit: dt <= force_number sqrt(h / |a|max)
 safety: 1.0                 # factor on the adaptive step
 guard_speed_factor: 1.0     # divergence guard: speed above this x c0
 guard_density: 0.3          # divergence guard: compression (rho - rho0)/rho0 above this

@@ -1,5 +1,8 @@
-"""Hydra callbacks: a sweep's id at its start; at its end, gather exactly its cases, draw the
-figures, print the summary.
+"""Hydra callbacks: a single run's input refused before its folder is made; a sweep's id at its
+start; at its end, gather exactly its cases, draw the figures, print the summary.
+
+RefuseBadInput.on_run_start runs before Hydra makes a single run's output folder (and writes
+.hydra/ and the log into it): a refused input leaves no folder behind.
 
 on_multirun_start runs in the launching process before any job: it makes the sweep's id (which
 the jobs, in this process or in a launcher's workers, find in their environment and write their
@@ -10,15 +13,28 @@ it runs whenever the sweep ran. `python -m sphsweep.analysis.gather DIR` does th
 hand.
 """
 
+import copy
 import logging
 import os
 from pathlib import Path
 
 from hydra.experimental.callback import Callback
+from omegaconf import open_dict, read_write
 
 from ..io import manifest
 
 log = logging.getLogger("sphsweep")
+
+
+class RefuseBadInput(Callback):
+    def on_run_start(self, config, **kwargs) -> None:
+        from .main import validate_or_exit
+
+        # The case's own keys, as the job will see them (Hydra's run_job drops `hydra` likewise).
+        task = copy.deepcopy(config)
+        with read_write(task), open_dict(task):
+            del task["hydra"]
+        validate_or_exit(task)
 
 
 class GatherOnMultirunEnd(Callback):

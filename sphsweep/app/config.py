@@ -196,7 +196,7 @@ class AppConfig:
     snapshots: int = 4  # particle snapshots kept in diagnostics.nc (evenly over the run)
     threads: int = 1  # numba threads per case
     overwrite: bool = False  # rerun a case already completed (or diverged) with the same config
-    progress: bool = True  # a progress bar (or, off a terminal, a log line every 10 %) per case
+    progress: bool = True  # a progress bar per case (off a terminal: a log line at most every 10 s)
     inject_fault: str = "none"  # for testing failure isolation: none | raise | diverge
     # A stability sweep (+experiment=stability): diverged cases are its results, so the gather
     # exits 0 unless a case failed, and draws the stability map (analysis/stability_maps.py).

@@ -24,6 +24,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from ..io.manifest import ENV as SWEEP_ENV
 from ..io.manifest import Membership
+from . import help as _help  # noqa: F401 - registers the --help resolver (conf/config.yaml)
 from .config import SWITCHES, ConfigError, validate
 from .run import (CaseInterrupted, check_interrupted, install_signal_handlers, received_signal,
                   run_case)
@@ -132,6 +133,18 @@ def preflight(argv: list[str]) -> None:
                     sys.exit(2)
 
 
+def validate_or_exit(cfg: DictConfig):
+    """The validated case (config.RunConfig), or its refusal in one line and exit status 2.
+
+    A single run is checked once before Hydra makes its folder (callbacks.RefuseBadInput), so a
+    refused run leaves no empty outputs/<date>/<time>/ behind; every job is checked again here."""
+    try:
+        return validate(cfg)
+    except (ConfigError, ValueError) as e:
+        print(f"sphsweep: error: {e}", file=sys.stderr)
+        sys.exit(2)
+
+
 # What the single run (no -m) ended with, for cli's exit status (hydra.main returns nothing).
 _OUTCOME: dict = {}
 # Where the process is, for the message on an interrupt: "case" or "gather" (callbacks.py).
@@ -171,11 +184,7 @@ def cli() -> None:
 def main(cfg: DictConfig):
     # In a launcher's worker process too: a stop signal ends the case at its next output.
     install_signal_handlers()
-    try:
-        run = validate(cfg)
-    except (ConfigError, ValueError) as e:
-        print(f"sphsweep: error: {e}", file=sys.stderr)
-        sys.exit(2)
+    run = validate_or_exit(cfg)
     check_interrupted()
     hc = HydraConfig.get()
     out = Path(hc.runtime.output_dir)
@@ -188,8 +197,9 @@ def main(cfg: DictConfig):
         membership = Membership(Path(hc.sweep.dir), sweep_id, hc.job.num)
     log.info("case %s -> %s", name, out)
     res = run_case(run, out, name, coords, OmegaConf.to_yaml(cfg, resolve=True), membership)
-    log.info("case %s: %s %s (t=%.4g, %d steps, %.1f s)", name, res.status, res.reason, res.t_end,
-             res.steps, res.wall_s)
+    # The one line a case ends with (off a terminal, a short case logs only this and where it writes).
+    log.info("case %s: %s%s (t=%.4g s, %d steps, %.1f s of wall time)", name, res.status,
+             f": {res.reason}" if res.reason else "", res.t_end, res.steps, res.wall_s)
     if hc.mode != RunMode.MULTIRUN:
         _OUTCOME.update(status=res.status, reason=res.reason,
                         expect_divergence=bool(cfg.get("expect_divergence", False)))

@@ -167,15 +167,26 @@ class CaseCollision(Exception):
     """Another case of the same sweep has this case's folder (hydra.sweep.subdir lacks a key)."""
 
 
-class Progress:
-    """A per-case progress bar of simulated time (tqdm on a terminal, else a log line every 10 %)."""
+# Off a terminal (a log file, a launcher's output), a progress line at most this often (s of
+# wall time): a case of a few seconds says only where it writes and how it ended (main.py), and a
+# long one says every so often how far it is and about how long it has left.
+PROGRESS_EVERY_S = 10.0
 
-    def __init__(self, name: str, end_time: float):
+
+class Progress:
+    """A per-case progress bar of simulated time (tqdm on a terminal); off a terminal, a log line
+    at most every `every_s` seconds of wall time (none for a case that ends sooner).
+
+    end_time: the case's end (s of simulated time)."""
+
+    def __init__(self, name: str, end_time: float, every_s: float = PROGRESS_EVERY_S,
+                 tty: bool | None = None):
         import sys
 
-        self.name, self.end, self.next_pct = name, end_time, 10
+        self.name, self.end, self.every_s = name, end_time, every_s
+        self.t0 = self.last = time.perf_counter()
         self.bar = None
-        if sys.stderr.isatty():
+        if sys.stderr.isatty() if tty is None else tty:
             from tqdm import tqdm
 
             self.bar = tqdm(total=end_time, desc=name, unit="s sim", leave=False,
@@ -184,11 +195,15 @@ class Progress:
     def __call__(self, sv) -> None:
         if self.bar is not None:
             self.bar.update(sv.t - self.bar.n)
-        elif self.end > 0 and 100 * sv.t / self.end >= self.next_pct:
-            log.info("%s: %3d %% (t = %.4g of %.4g s, %d steps)", self.name,
-                     int(100 * sv.t / self.end), sv.t, self.end, sv.step_count)
-            while self.next_pct <= 100 * sv.t / self.end:
-                self.next_pct += 10
+            return
+        now = time.perf_counter()
+        if now - self.last < self.every_s or not self.end > 0 or sv.finished:
+            return
+        self.last = now
+        frac = min(sv.t / self.end, 1.0)
+        left = (now - self.t0) * (1 - frac) / frac if frac > 0 else math.nan
+        log.info("%s: %3d %% (t = %.4g of %.4g s, %d steps; about %.0f s left)", self.name,
+                 int(100 * frac), sv.t, self.end, sv.step_count, left)
 
     def close(self) -> None:
         if self.bar is not None:
