@@ -23,7 +23,7 @@ test: $(STAMP)
 validate: $(STAMP)
 	$(PY) -m pytest -m validation
 
-## accuracy: resolution ladders of the validation scenes, both models (README "Accuracy")
+## accuracy: resolution ladders of the validation scenes, both models (docs/accuracy.md)
 accuracy: $(STAMP)
 	$(PY) -m sphsweep.bench.accuracy --out outputs/accuracy
 
@@ -31,7 +31,7 @@ accuracy: $(STAMP)
 fig1: $(STAMP)
 	$(PY) -m sphsweep +experiment=fig1 hydra.sweep.dir=$(OUT)
 
-## stress: stability maps, both models (3 scenes x time step x stiffness x viscosity x resolution), 2 cases at a time
+## stress: stability maps (docs/stability.md), both models (3 scenes x time step x stiffness x viscosity x resolution), 2 cases at a time
 stress: $(STAMP)
 	$(PY) -m sphsweep +experiment=stability hydra.sweep.dir=outputs/stress/wcsph \
 		hydra/launcher=joblib hydra.launcher.n_jobs=2
@@ -39,11 +39,11 @@ stress: $(STAMP)
 		model.gas_k=0.00125,0.005,0.02 viscosity=0,1,10 model.safety=1,2,4 scenario.duration=0.25 \
 		hydra.sweep.dir=outputs/stress/paper hydra/launcher=joblib hydra.launcher.n_jobs=2
 
-## bench: run time against error (README "Work-precision"): sweep, scaling run, naive yardstick
+## bench: run time against error (docs/work-precision.md): sweep, scaling run, naive yardstick
 bench: $(STAMP)
 	$(PY) -m sphsweep.bench.work_precision --out outputs/bench
 
-## bench-speed: the speed benchmark (prints and stores JSON lines)
+## bench-speed: the speed benchmark (docs/speed.md; prints and stores JSON lines)
 bench-speed: $(STAMP)
 	$(PY) -m sphsweep.bench.speed --out outputs/bench/speed.jsonl
 

@@ -1,6 +1,6 @@
 """Accuracy ladders summarised: each validation case's error against its spacing, the observed
 convergence order (e ∝ dx^p) over the ladder and between successive levels, and the markdown
-table of the README. The ladders themselves are run by bench/accuracy.py."""
+table of docs/accuracy.md. The ladders themselves are run by bench/accuracy.py."""
 
 import json
 import math

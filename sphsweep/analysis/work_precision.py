@@ -1,6 +1,6 @@
 """Work-precision summarised: one row per case of the sweep (error against stepping wall time),
 the Pareto front per scene, the scaling run and the naive O(N²) yardstick as one dataset, and the
-README's markdown tables. The cases, the scaling run and the naive loop are run by
+markdown tables of docs/work-precision.md. The cases, the scaling run and the naive loop are run by
 bench/work_precision.py."""
 
 import json
@@ -131,7 +131,7 @@ def to_dataset(rows, scaling, naive, command: str) -> xr.Dataset:
 
 
 def table(ds, rows) -> str:
-    """The markdown tables of the README: every run, the cheapest configuration meeting each
+    """The markdown tables of docs/work-precision.md: every run, the cheapest configuration meeting each
     scene's target, and the scaling run."""
     out = ["| scene | solver | particles | error | wall (s) | particle-steps/s | × naive | steps | Pareto |",
            "|---|---|---:|---:|---:|---:|---:|---:|:-:|"]

@@ -7,7 +7,7 @@ the gathered sweep.nc, and writes, into --out (default outputs/accuracy):
 - accuracy.nc: error, spacing, particles, wall time, steps and status over (scene, model, level),
   and the observed convergence order over (scene, model) (least-squares slope of log error
   against log spacing) and between successive levels;
-- accuracy.md: the same as a markdown table (the README's), printed too;
+- accuracy.md: the same as a markdown table (docs/accuracy.md's), printed too;
 - the scenes' figures against their references (one sweep folder per scene).
 
 The dataset, orders and table are analysis/accuracy.py's; this module runs the ladders.

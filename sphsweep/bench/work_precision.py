@@ -13,7 +13,7 @@ Runs, into --out (default outputs/bench):
 
 then collects everything into OUT/work_precision.nc, draws OUT/work_precision.png (error against
 stepping wall time, log-log, per scene, a line per variant, the Pareto front marked) and
-OUT/scaling.png, and writes OUT/work_precision.md (the README's tables); the summaries are
+OUT/scaling.png, and writes OUT/work_precision.md (docs/work-precision.md's tables); the summaries are
 analysis/work_precision.py's, the figures analysis/plots.py's. `--collect DIR` redoes the
 collection for a sweep folder already run; `--quick` runs a tiny ladder (the smoke test).
 

@@ -60,7 +60,7 @@ def test_settled_column_pressure_is_rho_g_depth():
     # 0.05–0.45 m deep, against 1000 × 9.81 × depth in Pa.
     # Tolerance 2.5 % of ρ g H = 123 Pa at every probe: measured at most 1.2 % (at the deepest
     # probe, 2 dx above the floor, where the kernel reaches into the wall particles; 0.1 % at the
-    # shallowest), the resolution ladder's level at 20 × 20 (README, Accuracy: 1.14 %). A g of
+    # shallowest), the resolution ladder's level at 20 × 20 (docs/accuracy.md: 1.14 %). A g of
     # 9.0 would put the deepest probe 7.4 % of ρ g H further off.
     case = get_scene("hydrostatic").build(get_model("wcsph"), 0.25, n_particles=400, depth=0.5,
                                           tank_width=0.5, ramp=1.0, duration=4.0)

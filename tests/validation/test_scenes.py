@@ -2,9 +2,9 @@
 
 Each scene has a small fast case in the default run and its ladder's resolution under
 `-m validation` (`make validate`). Tolerances come from the resolution ladders
-(`python -m sphsweep.bench.accuracy`, README "Accuracy"), each stated beside its assertion with the
+(`python -m sphsweep.bench.accuracy`, docs/accuracy.md), each stated beside its assertion with the
 measured value; where the accuracy issue's target is missed the test holds the measured level, so
-a regression fails it, and README says why the target is missed.
+a regression fails it, and docs/accuracy.md says why the target is missed.
 """
 
 import math
@@ -69,7 +69,7 @@ def test_taylor_green_early_decay():
     # vortices' stagnation points: the kinetic-energy decay rate within 2.4 % of 16π²/Re, velocity
     # L1 error 1.1 % (measured with `verlet`; 1.5 % and 1.3 % with `leapfrog`; 5.5 % at 25 × 25).
     # This is the Morris viscosity in a periodic flow; the full run to t = 1 misses the target
-    # (README, Accuracy).
+    # (docs/accuracy.md).
     case, recs, s = run("taylor_green", duration=0.05, output_every=0.01)
     assert s["ke_decay_rate_error"] < 0.03
     assert s["velocity_l1_error_max"] < 0.02
