@@ -177,13 +177,24 @@ def ensure_cached(variant) -> None:
         try:
             import fcntl
 
-            fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+            try:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                # Not a silent minute: say whom this process waits for.
+                print(f"sphsweep: another process is compiling the solver into {CACHE_DIR}; "
+                      "waiting for it", file=sys.stderr, flush=True)
+                fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
         except ImportError:  # no flock (Windows): at worst two processes compile at once
             pass
         if marker.exists():  # another process compiled it while this one waited
             return
-        print(f"sphsweep: compiling the solver once into {CACHE_DIR} (15–40 s on 2 cores; later "
-              "runs load it in seconds)", file=sys.stderr, flush=True)
+        # The first compile into an empty cache folder is the longest (docs/speed.md: 63 s of a
+        # 69 s dam case on the shared 2-core machine, 2 min with another case beside it); each
+        # further combination of terms 15–40 s.
+        first = not any(Path(CACHE_DIR).glob(".compiled-*"))
+        print(f"sphsweep: compiling the solver once ({'1–2 min' if first else '15–40 s'} on "
+              f"2 cores), into {CACHE_DIR}; later runs load it in about a second",
+              file=sys.stderr, flush=True)
         env = dict(os.environ, NUMBA_CACHE_DIR=os.path.dirname(CACHE_DIR), **{NO_WARMUP_ENV: "1"})
         done = subprocess.run([sys.executable, "-m", "sphsweep.core.warmup", payload], env=env,
                               capture_output=True, text=True)

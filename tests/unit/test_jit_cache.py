@@ -40,7 +40,9 @@ def test_compile_then_load_gives_bit_identical_diagnostics(tmp_path):
     errs = [finish(p) for p in first]
     cold = time.perf_counter() - t0
     # One of them compiled (in a child process, under the cache folder's lock), the other waited.
-    assert sum("compiling the solver once" in e for e in errs) == 1, errs
+    assert sum("compiling the solver once (1–2 min" in e for e in errs) == 1, errs
+    # ... and the other said what it waited for (a silent minute looks like a hang).
+    assert sum("another process is compiling the solver" in e for e in errs) == 1, errs
     t0 = time.perf_counter()
     later = start(cache, tmp_path / "warm")
     assert "compiling" not in finish(later)
