@@ -36,8 +36,8 @@ def test_help_for_one_scene_and_model():
     assert "\n  gas_k               0.005" in r.stdout
 
 
-@pytest.mark.parametrize("overrides", [["model=model_schema"], ["scene_defaults=dam"],
-                                       ["+scene_defaults=dam"], ["viscosity=-1"],
+# A Hydra refusal (no such option), an internal group, a value refused by validate.
+@pytest.mark.parametrize("overrides", [["model=model_schema"], ["+scene_defaults=dam"],
                                        ["scenario.n_particles=3"]])
 def test_a_refused_run_leaves_no_folder(overrides, tmp_path):
     # From a fresh working folder, as a newcomer runs it: outputs/<date>/<time>/ is not made.
