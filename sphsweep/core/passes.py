@@ -44,7 +44,8 @@ _diffusion = density_diffusion.molteni_colagrossi
 _concentration_gradient = shifting.concentration_gradient
 _moment = correction.moment
 _pressure_difference = correction.pressure_difference
-_solve = correction.solve
+_inverse = correction.inverse
+BULK = correction.BULK
 SURFACE = shifting.SURFACE
 
 
@@ -243,6 +244,14 @@ def pair_pass(sw: PairSwitches):
             txy = 0.0
             tyx = 0.0
             tyy = 0.0
+            # corrected: the continuity's Σ V_j (v_j − v_i) ⊗ ∇W_ij, and Σ_j f_ij x_ij of Morris's sum
+            cxx = 0.0
+            cxy = 0.0
+            cyx = 0.0
+            cyy = 0.0
+            fvx = 0.0
+            fvy = 0.0
+            fr2 = 0.0
             div = 0.0
             dif = 0.0
             cnt = 0.0
@@ -287,6 +296,19 @@ def pair_pass(sw: PairSwitches):
                         else:
                             vxc = vxi - vxs_[kk]
                             vyc = vyi - vys_[kk]
+                        if corrected:
+                            mxx_, mxy_, myy_ = _moment(vos_[kk], gw, dx, dy)
+                            mxx += mxx_
+                            mxy += mxy_
+                            myy += myy_
+                            if cont:
+                                # Σ V_j (v_j − v_i) ⊗ ∇W_ij with the walls at rest, for ∇·v
+                                cgx = vos_[kk] * gw * dx
+                                cgy = vos_[kk] * gw * dy
+                                cxx -= cgx * vxc
+                                cxy -= cgy * vxc
+                                cyx -= cgx * vyc
+                                cyy -= cgy * vyc
                         if accel:
                             mj = ms_[kk]
                             if momentum:
@@ -297,10 +319,6 @@ def pair_pass(sw: PairSwitches):
                                 pmx += fp * (gw * dx)
                                 pmy += fp * (gw * dy)
                                 fp = 0.0
-                                mxx_, mxy_, myy_ = _moment(vos_[kk], gw, dx, dy)
-                                mxx += mxx_
-                                mxy += mxy_
-                                myy += myy_
                                 dpx_, dpy_ = _pressure_difference(vos_[kk], pps_[kk] - pi_, gw, dx, dy)
                                 dpx += dpx_
                                 dpy += dpy_
@@ -315,9 +333,12 @@ def pair_pass(sw: PairSwitches):
                                     q = h - r
                                     q = q if q > 0.0 else 0.0
                                     fv = _muller_viscosity(mj, cl, inside, q, irhoi, irs_[kk], mu)
-                                if corrected:
+                                if corrected and morris:
                                     vsx += fv * (vxi - vxs_[kk])
                                     vsy += fv * (vyi - vys_[kk])
+                                    fvx += fv * dx
+                                    fvy += fv * dy
+                                    fr2 += fv * r2
                                 else:
                                     ax += fv * (vxi - vxs_[kk])
                                     ay += fv * (vyi - vys_[kk])
@@ -330,31 +351,52 @@ def pair_pass(sw: PairSwitches):
                                 cx_, cy_ = _concentration_gradient(vos_[kk], gw, dx, dy)
                                 gcx += cx_
                                 gcy += cy_
+                            if shift or corrected:
+                                # Σ V_j (v_j − v_i) ⊗ ∇W_ij with the walls' ghost velocity, for ∇v
+                                vg = vos_[kk] * gw
                                 uxj = vxs_[kk] - vxi
                                 uyj = vys_[kk] - vyi
-                                txx += cx_ * uxj
-                                txy += cy_ * uxj
-                                tyx += cx_ * uyj
-                                tyy += cy_ * uyj
-                            if shepard:
-                                shep += vos_[kk] * kernel_weight(r, r2, inside, h, wendland)
+                                txx += vg * dx * uxj
+                                txy += vg * dy * uxj
+                                tyx += vg * dx * uyj
+                                tyy += vg * dy * uyj
+                        if shepard:
+                            shep += vos_[kk] * kernel_weight(r, r2, inside, h, wendland)
                         if cont:
                             div += _divergence(vos_[kk], gw, vxc, vyc, dx, dy)
                             if diffusion:
                                 dif += _diffusion(fj, vos_[kk], rhoi, rhs_[kk], gw, r2, eta2, wendland)
+            full = True
+            bulk = False
+            ok = False
+            ixx = 1.0
+            ixy = 0.0
+            iyy = 1.0
+            if shepard:
+                # Not at a free surface (terms/shifting.py, terms/correction.py: why).
+                kernel_sum = cw * (shep + vos[k] * w_self)
+                full = kernel_sum >= SURFACE
+                bulk = kernel_sum >= BULK
+            if corrected:
+                ixx, ixy, iyy, ok = _inverse(mxx, mxy, myy)
+                ok = ok and bulk
+                if ok and (shift or accel):
+                    # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
+                    txx, txy = ixx * txx + ixy * txy, ixy * txx + iyy * txy
+                    tyx, tyy = ixx * tyx + ixy * tyy, ixy * tyx + iyy * tyy
+                if ok and cont:
+                    div = -(cxx * ixx + cxy * ixy + cyx * ixy + cyy * iyy)
             if accel:
-                full = True
-                if shepard:
-                    # Not at a free surface (terms/shifting.py, terms/correction.py: why).
-                    full = cw * (shep + vos[k] * w_self) >= SURFACE
                 if corrected:
-                    cpx, cpy, ok = _solve(mxx, mxy, myy, dpx, dpy)
-                    if full and ok:
-                        ax -= irhoi * cpx
-                        ay -= irhoi * cpy
-                        lap = 2.0 / (mxx + myy)
-                        ax += lap * vsx
-                        ay += lap * vsy
+                    if ok:
+                        ax -= irhoi * (ixx * dpx + ixy * dpy)
+                        ay -= irhoi * (ixy * dpx + iyy * dpy)
+                        # Morris's sum less its first-order term (x_ij·∇v_i), renormalised by
+                        # its own value for |x|²/2 (whose Laplacian is 2): −Σ f_ij r² ρ_i/(2μ),
+                        # so that its 0.01 ĥ² regularisation is compensated too.
+                        lap = -2.0 * two_mu * irhoi / fr2 if fr2 < 0.0 else 1.0
+                        ax += lap * (vsx - fvx * txx - fvy * txy)
+                        ay += lap * (vsy - fvx * tyx - fvy * tyy)
                     else:
                         ax += pmx + vsx
                         ay += pmy + vsy
@@ -362,10 +404,6 @@ def pair_pass(sw: PairSwitches):
                 a[i, 1] = ay + gy
                 nnb[i] = int(cnt)
                 if shift:
-                    if corrected and full:
-                        # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
-                        txx, txy, _ok = _solve(mxx, mxy, myy, txx, txy)
-                        tyx, tyy, _ok = _solve(mxx, mxy, myy, tyx, tyy)
                     grad_v[i, 0] = txx if full else 0.0
                     grad_v[i, 1] = txy if full else 0.0
                     grad_v[i, 2] = tyx if full else 0.0

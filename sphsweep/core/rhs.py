@@ -23,12 +23,14 @@ from typing import NamedTuple
 import numba
 
 from .boundary import wall_pressure
-from .eos import update_pressure
+from .eos import density, update_pressure
 from .jit import jit, pjit
 from .neighbours import build_grid, build_wet_grid
 from .params import BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS
 from .passes import PairSwitches, density_summation, pair_pass
 from .state import FLUID
+from .terms.forcing import pressure_at
+from .terms.forcing import source as mms_source
 
 INTEGRATOR_NAMES = {code: name for name, code in INTEGRATORS.items()}
 
@@ -42,6 +44,7 @@ class Switches(NamedTuple):
     split_rate: bool  # dρ/dt in its own midpoint pass (the `verlet` integrator)
     forces: PairSwitches  # the force pass
     rate: PairSwitches  # the rate pass (used with split_rate only)
+    forcing: int = 0  # a manufactured solution's source (terms/forcing.py FORCINGS), 0: none
 
 
 def switches(prm) -> Switches:
@@ -73,7 +76,9 @@ def switches(prm) -> Switches:
         # Only what the rate pass computes is on, so that runs that differ in other terms share it.
         rate=PairSwitches(accelerations=False, momentum=False, viscosity=0, av=False, rep=False,
                           continuity=True, diffusion=diffusion and split, periodic=periodic,
-                          wendland=wendland, shifting=False),
+                          wendland=wendland, shifting=False,
+                          corrected=prm.operators == OPERATORS["corrected"]),
+        forcing=int(prm.forcing),
     )
 
 
@@ -98,6 +103,18 @@ def advance_density(rho, drho, kind, active, dt):
             rho[i] += dt * drho[i]
 
 
+@pjit
+def add_source(x, a, kind, active, prm, code):
+    """a_i += S(x_i) of the manufactured solution `code` (terms/forcing.py) for the active fluid."""
+    U, P, L = prm.forcing_u, prm.forcing_p, prm.forcing_l
+    for i in numba.prange(x.shape[0]):
+        if active[i] and kind[i] == FLUID:
+            rho = density(pressure_at(x[i, 0], x[i, 1], code, U, P, L), prm)
+            sx, sy = mms_source(x[i, 0], x[i, 1], code, U, P, L, prm.mu / rho, rho)
+            a[i, 0] += sx
+            a[i, 1] += sy
+
+
 @functools.lru_cache(maxsize=None)
 def make_rhs(sw: Switches):
     """The right-hand side compiled for `sw` (see the module docstring)."""
@@ -106,6 +123,7 @@ def make_rhs(sw: Switches):
     summation = sw.summation
     walls = sw.walls
     split = sw.split_rate
+    forcing = sw.forcing
 
     @jit
     def rhs(pa, g, cell_start, order, cell_of, prm, gx, gy, body, dt_rho):
@@ -125,6 +143,8 @@ def make_rhs(sw: Switches):
             wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
         bx, by = (gx, gy) if body else (0.0, 0.0)
         forces(pa, g, cell_start, order, cell_of, n_grid, prm, bx, by, 0.0)
+        if forcing:
+            add_source(pa.x, pa.a, pa.kind, pa.active, prm, forcing)
         return n_grid
 
     return rhs

@@ -69,12 +69,17 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     pres = np.zeros((st.n, 2))
     np.add.at(pres, i, form(m_j, st.p[i], st.p[j], rho_i, rho_j, grad))
     visc = np.zeros((st.n, 2))
+    fvx = np.zeros((st.n, 2))  # Σ_j f_ij x_ij of Morris's sum (its first-order term)
+    fr2 = np.zeros(st.n)  # Σ_j f_ij r², its value for |x|²/2 times −2μ/ρ_i
     acc = np.zeros_like(xij)
     if sw.av:
         acc += artificial_viscosity.monaghan_np(m_j, v_rest, xij, rho_i, rho_j, prm.av_alpha,
                                                 prm.c0, prm.h, grad)
     if sw.viscosity == 2:
         np.add.at(visc, i, viscosity.morris_np(m_j, v_ghost, xij, rho_i, rho_j, prm.mu, prm.h, grad))
+        f_ij = viscosity.morris_np(m_j, np.ones_like(xij), xij, rho_i, rho_j, prm.mu, prm.h, grad)
+        np.add.at(fvx, i, f_ij * xij)
+        np.add.at(fr2, i, f_ij[:, 0] * np.einsum("pk,pk->p", xij, xij))
     elif sw.viscosity == 1:
         lap = terms.viscosity_laplacian_np(np.linalg.norm(xij, axis=1), prm.h)
         np.add.at(visc, i, viscosity.muller_np(m_j, v_ghost, rho_i, rho_j, prm.mu, lap))
@@ -85,22 +90,32 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     kernel_sum = st.mass / st.rho * w(0.0, prm.h)
     np.add.at(kernel_sum, i, m_j / rho_j * w(np.linalg.norm(xij, axis=1), prm.h))
     full = kernel_sum >= shifting.SURFACE
-    inv_m = None
+    # ∇v = Σ V_j (v_j − v_i) ⊗ ∇W_ij (walls' ghost velocity), times M⁻¹ where corrected.
+    grad_v = np.zeros((st.n, 2, 2))
+    np.add.at(grad_v, i, shifting.velocity_gradient_np(m_j, rho_j, -v_ghost, grad))
+    div = np.zeros(st.n)
+    np.add.at(div, i, continuity.divergence_np(m_j, rho_j, v_rest, grad))
     if sw.corrected:
         mom = np.zeros((st.n, 2, 2))
         np.add.at(mom, i, correction.moment_np(m_j, rho_j, xij, grad))
         dp = np.zeros((st.n, 2))
         np.add.at(dp, i, correction.pressure_difference_np(m_j, rho_j, st.p[i], st.p[j], grad))
         tr = np.trace(mom, axis1=1, axis2=2)
-        ok = full & (np.linalg.det(mom) > 1e-3 * 0.25 * tr**2) & (tr > 0)
+        ok = (kernel_sum >= correction.BULK) & (np.linalg.det(mom) > 1e-3 * 0.25 * tr**2) & (tr > 0)
         inv_m = np.linalg.inv(np.where(ok[:, None, None], mom, np.eye(2)))
+        grad_v = np.where(ok[:, None, None], np.einsum("nac,ncb->nab", grad_v, inv_m), grad_v)
         pres = np.where(ok[:, None], -np.einsum("nab,nb->na", inv_m, dp) / st.rho[:, None], pres)
-        visc = np.where(ok[:, None], visc * (2.0 / np.where(ok, tr, 1.0))[:, None], visc)
+        if sw.viscosity == 2:
+            norm = np.where(fr2 < 0, -4 * prm.mu / st.rho / np.where(fr2 < 0, fr2, -1.0), 1.0)
+            consistent = (visc - np.einsum("nab,nb->na", grad_v, fvx)) * norm[:, None]
+            visc = np.where(ok[:, None], consistent, visc)
+        # ∇·v = tr(T M⁻¹) with the walls at rest; the pass's sum is −∇·v.
+        t_rest = np.zeros((st.n, 2, 2))
+        np.add.at(t_rest, i, shifting.velocity_gradient_np(m_j, rho_j, -v_rest, grad))
+        div = np.where(ok, -np.einsum("nab,nba->n", t_rest, inv_m), div)
     a = pres + visc
     np.add.at(a, i, acc)
     a[st.fluid] += g
-    div = np.zeros(st.n)
-    np.add.at(div, i, continuity.divergence_np(m_j, rho_j, v_rest, grad))
     drho = st.rho * div
     if sw.diffusion:
         dif = np.zeros(st.n)
@@ -110,18 +125,14 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
             exact=sw.wendland))
         drho += prm.delta * prm.h * prm.c0 * dif
     nnb = np.bincount(i, minlength=st.n)
-    grad_c = grad_v = None
+    grad_c = None
     if sw.shifting:
         # ∇C = Σ V_j ∇W_ij and ∇v = Σ V_j (v_j − v_i) ⊗ ∇W_ij (times M⁻¹ when corrected), kept where
         # the kernel support is full.
         gc = np.zeros((st.n, 2))
         np.add.at(gc, i, shifting.concentration_gradient_np(m_j, rho_j, grad))
         grad_c = np.where(full[:, None], gc, 0.0)
-        t = np.zeros((st.n, 2, 2))
-        np.add.at(t, i, shifting.velocity_gradient_np(m_j, rho_j, -v_ghost, grad))
-        if inv_m is not None:
-            t = np.einsum("nac,ncb->nab", t, inv_m)
-        grad_v = np.where(full[:, None], t.reshape(-1, 4), 0.0)
+        grad_v = np.where(full[:, None], grad_v.reshape(-1, 4), 0.0)
     return a, drho, nnb, grad_c, grad_v
 
 

@@ -36,6 +36,12 @@ import numpy as np
 
 from ..jit import jit
 
+# The kernel sum Σ_j V_j W_ij below which a particle is at a free surface for the corrected
+# operators. Lower than shifting's 0.95: on a lattice jittered by ±0.1 dx (volumes dx²), 0.9 % of
+# the bulk's particles fall under 0.95 (none under 0.92), and each one that falls back to the
+# standard forms carries their error, which grows as 1/dx there (analysis/verification.py).
+BULK = 0.9
+
 
 @jit(inline="always")
 def moment(vol, gw, dx, dy):
@@ -52,15 +58,15 @@ def pressure_difference(vol, dp, gw, dx, dy):
 
 
 @jit(inline="always")
-def solve(mxx, mxy, myy, bx, by):
-    """M⁻¹ b for the symmetric M, and whether M is invertible (det > 10⁻³ of tr²/4, its value at
-    an isotropic support); (bx, by, False) otherwise."""
+def inverse(mxx, mxy, myy):
+    """(xx, xy, yy) of M⁻¹ for the symmetric M, and whether M is invertible (det > 10⁻³ of tr²/4,
+    its value at an isotropic support); the identity and False otherwise."""
     det = mxx * myy - mxy * mxy
     tr = mxx + myy
     if det > 1e-3 * 0.25 * tr * tr and tr > 0.0:
         inv = 1.0 / det
-        return (myy * bx - mxy * by) * inv, (mxx * by - mxy * bx) * inv, True
-    return bx, by, False
+        return myy * inv, -mxy * inv, mxx * inv, True
+    return 1.0, 0.0, 1.0, False
 
 
 def moment_np(mj, rhoj, xij, grad):
