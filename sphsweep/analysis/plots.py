@@ -33,7 +33,8 @@ MAX_GRIDS = 4  # snapshot grids a sweep gets at most (one per model beyond; see 
 MAX_LINES = 12  # cases a time panel tells apart one by one; beyond, lines by viscosity only
 SCENE_NAMES = {"dam": "dam break", "single_stream": "single stream", "multi_stream": "multi stream",
                "martin_moyce": "Martin & Moyce dam break", "hydrostatic": "hydrostatic tank",
-               "taylor_green": "Taylor–Green vortex", "poiseuille": "Poiseuille flow"}
+               "taylor_green": "Taylor–Green vortex", "poiseuille": "Poiseuille flow",
+               "mms": "manufactured solution"}
 SI = dict(length="m", speed="m/s", energy="J/m", viscosity="Pa·s", time="s")
 # paper keeps the report's Table 1 numbers (width 5, ρ0 = 1, g = 9.81/1000) in units the report
 # never names; its times are seconds like every model's (core/models.py).

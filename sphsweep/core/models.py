@@ -159,11 +159,13 @@ def sound_speed_for(model: Model, expected_speed: float) -> float:
 
 def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed: float,
            c0: float | None = None, gravity: tuple[float, float] | None = None,
-           dt: float | None = None, ramp_time: float = 0.0) -> Params:
+           dt: float | None = None, ramp_time: float = 0.0,
+           forcing: tuple[int, float, float, float] = (0, 0.0, 0.0, 0.0)) -> Params:
     """The `Params` of `model` for spacing dx (m), dynamic viscosity mu (Pa·s) and a domain.
 
     expected_speed (m/s) sets Tait's c0 (unless c0 is given) and the guards; gravity (m/s²) is any
-    body force, (0, −g) by default; ramp_time (s) eases it in from 0 (the hydrostatic scene).
+    body force, (0, −g) by default; ramp_time (s) eases it in from 0 (the hydrostatic scene);
+    forcing: a manufactured solution's (code, U m/s, P Pa, L m) (terms/forcing.py; scenes/mms.py).
     """
     if not dx > 0:
         raise ValueError(f"spacing: must be > 0, got {dx}")
@@ -198,6 +200,8 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         delta=model.delta,
         shifting=model.shifting,
         operators=code(OPERATORS, "operators", model.operators),
+        forcing=int(forcing[0]), forcing_u=float(forcing[1]), forcing_p=float(forcing[2]),
+        forcing_l=float(forcing[3]),
         integrator=code(INTEGRATORS, "integrator", model.integrator),
         boundary=code(BOUNDARIES, "boundary", model.boundary),
         no_slip=model.no_slip,

@@ -64,6 +64,10 @@ class Params(NamedTuple):
     av_alpha: float  # Monaghan artificial viscosity α (0 skips it)
     delta: float  # δ-SPH density diffusion coefficient (continuity form only; 0 skips it)
     operators: int  # OPERATORS code
+    forcing: int  # terms/forcing.py FORCINGS code: a manufactured solution's source (0: none)
+    forcing_u: float  # its velocity scale U (m/s)
+    forcing_p: float  # its pressure scale P (Pa)
+    forcing_l: float  # its box length L (m)
     shifting: float  # particle shifting coefficient A of D = A ĥ |v|max dt (terms/shifting.py; 0 skips it)
     integrator: int
     boundary: int

@@ -24,8 +24,9 @@ from .state import FLUID, WALL, Domain, Particles
 
 def switches_from_json(text: str) -> Switches:
     """The `Switches` that json.dumps wrote as nested lists."""
-    integrator, summation, walls, split, forces, rate = json.loads(text)
-    return Switches(integrator, summation, walls, split, PairSwitches(*forces), PairSwitches(*rate))
+    integrator, summation, walls, split, forces, rate, *rest = json.loads(text)
+    return Switches(integrator, summation, walls, split, PairSwitches(*forces), PairSwitches(*rate),
+                    *rest)
 
 
 def warm(sw: Switches) -> None:
@@ -37,7 +38,8 @@ def warm(sw: Switches) -> None:
     n_fluid = fx.size
     kind = np.where(np.arange(x.shape[0]) < n_fluid, FLUID, WALL).astype(np.int8)
     domain = Domain(0.0, 1.0, 0.0, 1.0)
-    prm = params(model, dx=dx, mu=0.25, domain=domain, expected_speed=1.0)
+    prm = params(model, dx=dx, mu=0.25, domain=domain, expected_speed=1.0,
+                 forcing=(sw.forcing, 1.0, 1.0, 1.0))
     n = x.shape[0]
     parts = Particles(x=x, v=np.zeros((n, 2)), rho=np.full(n, model.rho0),
                       mass=np.full(n, model.rho0 * dx * dx), kind=kind, active=np.ones(n, bool))

@@ -8,7 +8,7 @@ and conf/scenario/*.yaml only point to it.
 from dataclasses import asdict, dataclass, replace
 from typing import Any, Callable
 
-from . import dam, hydrostatic, martin_moyce, poiseuille, streams, taylor_green
+from . import dam, hydrostatic, martin_moyce, mms, poiseuille, streams, taylor_green
 from .base import Case
 
 
@@ -72,6 +72,9 @@ SCENES: dict[str, Scene] = {s.name: s for s in (
           True),
     Scene("poiseuille", poiseuille.PoiseuilleParameters, poiseuille.build, poiseuille.size,
           "channel start-up flow against the series solution", poiseuille.default_viscosity, True),
+    Scene("mms", mms.MmsParameters, mms.build, mms.size,
+          "manufactured steady flow (periodic cells, or a walled channel) made exact by a source",
+          mms.default_viscosity, True),
 )}
 
 
