@@ -16,6 +16,8 @@ TARGETS = {  # scene: (summary name, target, what it is)
     "hydrostatic": ("hydrostatic_error_max", 0.01, "max pressure error / (ρ0 g H)"),
     "taylor_green": ("ke_decay_rate_error", 0.02, "kinetic-energy decay-rate relative error, Re = 100"),
     "poiseuille": ("profile_error_steady", 0.01, "steady profile L∞ error / u_max"),
+    "mms": ("velocity_l1_error_end", 0.01, "manufactured cells, velocity L1 error at t = L/U"),
+    "mms_walls": ("velocity_l1_error_end", 0.01, "manufactured channel (walls), velocity L1 error at t = L/U"),
 }
 
 

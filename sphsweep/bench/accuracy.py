@@ -6,7 +6,9 @@ the gathered sweep.nc, and writes, into --out (default outputs/accuracy):
 
 - accuracy.nc: error, spacing, particles, wall time, steps and status over (scene, model, level),
   and the observed convergence order over (scene, model) (least-squares slope of log error
-  against log spacing) and between successive levels;
+  against log spacing) and between successive levels; and each operator's error and order
+  against manufactured fields (analysis/verification.py), over (operator, operators, jitter,
+  op_level);
 - accuracy.md: the same as a markdown table (docs/accuracy.md's), printed too;
 - the scenes' figures against their references (one sweep folder per scene).
 
@@ -22,7 +24,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import xarray as xr
+
 from ..analysis.accuracy import collect, table
+from ..analysis.verification import LEVELS, operator_orders, operator_table
 
 # Fluid particles per level (each a factor 2 finer in spacing); the middle level is the scene's
 # default. The accuracy targets (analysis/accuracy.py TARGETS) are stated at ≤ 5,000 (martin_moyce)
@@ -32,15 +37,22 @@ LADDERS = {
     "hydrostatic": (100, 400, 1600),
     "taylor_green": (625, 2500, 10000),
     "poiseuille": (100, 400, 1600),
+    "mms": (400, 1600, 6400),
+    "mms_walls": (400, 1600, 6400),
 }
+# A ladder that runs a scene with overrides: its name -> (scene, overrides).
+VARIANTS = {"mms_walls": ("mms", ("scenario.walls=true",))}
 MODELS = ("wcsph", "paper")
 
 
 def run_ladder(scene: str, out: Path, models=MODELS, levels=None, extra=(), launcher=None) -> Path:
-    """One multirun over the scene's ladder × models into out/scene; returns that folder."""
+    """One multirun over the ladder `scene` (a scene, or a name in VARIANTS) × models into
+    out/scene; returns that folder."""
     levels = levels or LADDERS[scene]
     sweep_dir = out / scene
-    cmd = [sys.executable, "-m", "sphsweep", f"+scenario={scene}",
+    scenario, overrides = VARIANTS.get(scene, (scene, ()))
+    extra = (*overrides, *extra)
+    cmd = [sys.executable, "-m", "sphsweep", f"+scenario={scenario}",
            "scenario.n_particles=" + ",".join(str(n) for n in levels),
            "model=" + ",".join(models), "recording=false", "progress=false",
            f"hydra.sweep.dir={sweep_dir}", *extra, "-m"]
@@ -82,7 +94,7 @@ def main(argv=None) -> int:
         if args.quick:
             from ..scenes import get_scene
 
-            extra = [f"scenario.duration={get_scene(scene).defaults['duration'] / 10:g}"]
+            extra = [f"scenario.duration={get_scene(VARIANTS.get(scene, (scene,))[0]).defaults['duration'] / 10:g}"]
             if scene == "hydrostatic":
                 extra.append(f"scenario.ramp={get_scene(scene).defaults['ramp'] / 20:g}")
         results[scene] = run_ladder(scene, args.out, models, levels, extra, args.launcher)
@@ -90,8 +102,12 @@ def main(argv=None) -> int:
 
     ds = collect(results, LADDERS, MODELS,
                  " ".join(["python -m sphsweep.bench.accuracy", *sys.argv[1:]]))
+    # Each operator's order against a manufactured field (analysis/verification.py), beside the
+    # whole scheme's ladders.
+    ops = operator_orders(levels=LEVELS[:2] if args.quick else LEVELS)
+    ds = xr.merge([ds, ops], combine_attrs="drop_conflicts")
     write_atomic(ds, args.out / "accuracy.nc")
-    md = table(ds)
+    md = table(ds) + "\n\nOperators against manufactured fields (wcsph kernel and h/dx):\n\n" + operator_table(ops)
     (args.out / "accuracy.md").write_text(md + "\n")
     print(md)
     print(f"\naccuracy: {args.out / 'accuracy.nc'}, {args.out / 'accuracy.md'}")
