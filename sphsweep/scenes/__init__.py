@@ -73,7 +73,7 @@ SCENES: dict[str, Scene] = {s.name: s for s in (
     Scene("poiseuille", poiseuille.PoiseuilleParameters, poiseuille.build, poiseuille.size,
           "channel start-up flow against the series solution", poiseuille.default_viscosity, True),
     Scene("mms", mms.MmsParameters, mms.build, mms.size,
-          "manufactured steady flow (periodic cells, or a walled channel) made exact by a source",
+          "manufactured steady flow against its exact solution",
           mms.default_viscosity, True),
 )}
 

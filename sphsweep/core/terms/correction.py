@@ -15,18 +15,16 @@ and it does not regularise the particles either: use it with particle shifting (
 It does not conserve momentum exactly (M_i⁻¹ differs between i and j); the error is that of the
 gradient, second order in dx for smooth fields (Negi & Ramachandran 2022).
 
-Where it holds (measured, docs/accuracy.md): confined flows. Taylor–Green 50 × 50 with shifting
-A = 8: decay-rate error 0.023 (standard operators: 2.83); Poiseuille 20 across 0.013 (0.041);
-hydrostatic 40 × 40 with A = 4: 0.0041 (0.0113). Not at impacts: the Fig. 1 streams (500
-particles, μ = 0.25 Pa·s) run away at t ≈ 0.4–0.8 s with it, with and without shifting, since two
-particles at one pressure no longer push each other apart and a wall's pressure no longer holds a
-jet back. The δ+-SPH rule (difference form in tension only, the momentum form through M_i⁻¹ in
-compression) kept the streams stable without shifting (not with A = 8) but took Taylor–Green back
-to 0.49 at 50 × 50: so the
-model's default stays `standard`.
+Where it holds (measured, docs/accuracy.md "Corrected operators"): confined flows. With shifting
+A = 8 and neither artificial viscosity nor δ-SPH (+solver=wcsph_corrected), Taylor–Green 50 × 50
+has a decay-rate error of 0.0014 (standard operators: 2.83) and the manufactured cells converge at
+order 1.5–2.3 (scenes/mms.py). Not at free-surface impacts: the Fig. 1 dam and streams at
+μ = 0.25 Pa·s run away with it (t = 0.1–0.4 s), since two particles at one pressure no longer push
+each other apart and a wall's pressure no longer holds a jet back; so wcsph's default stays
+`standard`.
 
-Free surface: where the kernel support is not full (the Shepard sum Σ_j V_j W_ij < 0.95, the same
-test as shifting's) M_i is ill-conditioned and the gradient of a field that stops at the surface is
+Free surface: where the kernel support is not full (the Shepard sum Σ_j V_j W_ij < BULK = 0.9; shifting
+uses 0.95) M_i is ill-conditioned and the gradient of a field that stops at the surface is
 not what holds a surface together; there the standard momentum form and Morris's sum are kept.
 Walls count as neighbours (with their extrapolated pressure and ghost velocity), so a wall is not a
 surface.
