@@ -22,6 +22,11 @@ Decided once, here:
   (tests/unit/test_jit_cache.py requires bit-identical diagnostics from both).
 - ``pjit`` adds ``parallel=True`` for the pair loops only; the thread count is numba's
   (``numba.set_num_threads``), chosen by the caller.
+- Every load from the cache starts numba's threading layer first (`ThreadedCache`): numba 0.68
+  starts it only for a cached function whose own record says it runs parallel code, and a
+  function compiled where its parallel callee was loaded from the cache gets no such record
+  (numba issues #8578, #4807, #9938); its first call in a fresh process then jumps into a
+  threading layer that was never started (a SIGSEGV in ``build_grid``, measured).
 """
 
 import functools
@@ -106,7 +111,29 @@ def _stable(value):
                     "scalars have a cache key that is the same in every process")
 
 
-class StableCache(FunctionCache):
+class ThreadedCache(FunctionCache):
+    """numba's cache, which starts numba's threading layer before it hands out loaded code.
+
+    numba records the parallel backend's start-up (``reload_init``) in a compiled function only
+    when the function, or a callee compiled in the same process, holds parallel code: a callee
+    loaded from the cache brings its code into the caller's library but not its record. So
+    `build_grid` (jit) compiled in a process that loaded `_assign_cells` (pjit) from the cache
+    was stored without the record, and a fresh process whose first compiled call was that stored
+    `build_grid` crashed in its parfor, the thread pool never started (tests/unit/
+    test_jit_cache.py::test_a_caller_of_cached_parallel_code_loads_in_a_fresh_process).
+    Starting the layer is idempotent and costs nothing once started; the core's pair loops
+    start it in every run anyway.
+    """
+
+    def load_overload(self, sig, target_context):
+        # Before the load, not after: the loaded machine code is linked as it loads, and the parfor
+        # entry points (numba_parallel_for, ...) are defined for the linker only by the start-up;
+        # started afterwards, the first call still jumps to an unresolved address (measured).
+        numba.get_num_threads()  # starts the threading layer if it is not running
+        return super().load_overload(sig, target_context)
+
+
+class StableCache(ThreadedCache):
     """numba's cache for a closure, keyed by what its closure variables are, not how they pickle.
 
     numba keys a cached closure by the pickled bytes of its closure variables, and a compiled
@@ -139,8 +166,8 @@ def jit(fn=None, **kwargs):
             cells = tuple(c.cell_contents for c in f.__closure__)
             f.__qualname__ += "_" + hashlib.sha256(repr(_stable(cells)).encode()).hexdigest()[:12]
         d = numba.njit(**opts)(f)
-        if opts["cache"] and f.__closure__:
-            d._cache = StableCache(f)
+        if opts["cache"]:
+            d._cache = StableCache(f) if f.__closure__ else ThreadedCache(f)
         return d
 
     return compile_ if fn is None else compile_(fn)

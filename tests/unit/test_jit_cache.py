@@ -120,3 +120,45 @@ def test_a_compile_marker_belongs_to_one_checkout_and_one_cpu():
     assert here != variant_key("[1, 3]")
     assert here != variant_key("[1, 2]", source_dir="/elsewhere/sphsweep/core")
     assert here != variant_key("[1, 2]", cpu=_cpu_key()[:1] + ("another-cpu",) + _cpu_key()[2:])
+
+
+PARALLEL_PROBE = '''import numba
+import numpy as np
+from sphsweep.core.jit import jit, pjit
+
+
+@pjit
+def inner(a):
+    for i in numba.prange(a.shape[0]):
+        a[i] = 2.0 * i
+
+
+@jit
+def outer(a):
+    inner(a)
+    return a.sum()
+'''
+
+
+def test_a_caller_of_cached_parallel_code_loads_in_a_fresh_process(tmp_path):
+    """A jit function compiled where its pjit callee came from the cache is stored without numba's
+    note to start the threading layer (numba issues #8578, #9938); a fresh process that loads it
+    first crashed with SIGSEGV (`build_grid` over `_assign_cells`: verification.py after a test run,
+    measured). Three processes on one empty cache: the callee alone, the caller compiled over the
+    cached callee, the caller loaded."""
+    (tmp_path / "parallel_probe.py").write_text(PARALLEL_PROBE)
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), NUMBA_NUM_THREADS="2",
+               PYTHONPATH=os.pathsep.join([str(tmp_path), str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    env.pop("SPHSWEEP_NO_WARMUP", None)
+    hits = []
+    for name, fn in [("inner", "inner"), ("outer compiled", "outer"), ("outer loaded", "outer")]:
+        code = (f"import numpy as np, parallel_probe as P; a = np.zeros(10); P.{fn}(a); "
+                f"print(a.sum(), sum(P.{fn}.stats.cache_hits.values()))")
+        r = subprocess.run([sys.executable, "-X", "faulthandler", "-c", code], cwd=tmp_path, env=env,
+                           capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, f"{name}: exit {r.returncode} (-11 is SIGSEGV)\n{r.stderr[-2000:]}"
+        total, hit = r.stdout.split()[-2:]
+        assert float(total) == 90.0, (name, r.stdout)
+        hits.append(int(hit))
+    # Compiled, compiled, loaded: the third process ran the code the second one stored.
+    assert hits == [0, 0, 1], hits
