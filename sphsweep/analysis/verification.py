@@ -69,10 +69,7 @@ def operator_error(operator: str, n: int, model: Model, jitter: float = 0.0, see
                       wendland=wendland, shifting=False, corrected=corrected)
     grid = Grid(make_grid(box, prm.h, 3 * prm.h), st.n)
     pa = st.arrays()
-    # build_grid's own body, called from Python: numba's cached build_grid (a plain function that
-    # calls a parallel one) crashed when loaded by a second process (issue notes, 2026-12-15).
-    build_grid.py_func(pa.x, pa.active, grid.spec, grid.cell_start, grid.order, grid.cell_of)
-    n_grid = int((grid.cell_of >= 0).sum())
+    n_grid = build_grid(pa.x, pa.active, grid.spec, grid.cell_start, grid.order, grid.cell_of)
     pair_pass(sw)(pa, grid.spec, grid.cell_start, grid.order, grid.cell_of, n_grid, prm, 0.0, 0.0, 0.0)
     got = st.drho if operator == "divergence" else st.a
     err = np.abs(got - exact).reshape(st.n, -1).sum(1).mean() / np.abs(exact).reshape(st.n, -1).sum(1).mean()
