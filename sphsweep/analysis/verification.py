@@ -24,6 +24,7 @@ from ..core.models import Model, get_model, params
 from ..core.neighbours import Grid, build_grid, make_grid
 from ..core.passes import PairSwitches, pair_pass
 from ..core.state import FLUID, Domain, Particles
+from ..scenes.base import lattice
 from .accuracy import orders
 
 OPERATORS = ("gradient", "laplacian", "divergence")
@@ -32,7 +33,7 @@ LEVELS = (20, 40, 80, 160)
 
 def _state(n: int, jitter: float, seed: int, L: float, rho0: float) -> Particles:
     dx = L / n
-    g = (np.stack(np.meshgrid(np.arange(n), np.arange(n)), -1).reshape(-1, 2) + 0.5) * dx
+    g = lattice(0.0, L, 0.0, L, dx)
     x = g + np.random.default_rng(seed).uniform(-jitter, jitter, g.shape) * dx
     m = n * n
     return Particles(x=x % L, v=np.zeros((m, 2)), rho=np.full(m, rho0), p=np.zeros(m),

@@ -29,8 +29,8 @@ from .neighbours import build_grid, build_wet_grid
 from .params import BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS
 from .passes import PairSwitches, density_summation, pair_pass
 from .state import FLUID
-from .terms.forcing import pressure_at
-from .terms.forcing import source as mms_source
+from .terms.forcing import fields as mms_fields
+from .terms.forcing import source_of as mms_source
 
 INTEGRATOR_NAMES = {code: name for name, code in INTEGRATORS.items()}
 
@@ -109,8 +109,10 @@ def add_source(x, a, kind, active, prm, code):
     U, P, L = prm.forcing_u, prm.forcing_p, prm.forcing_l
     for i in numba.prange(x.shape[0]):
         if active[i] and kind[i] == FLUID:
-            rho = density(pressure_at(x[i, 0], x[i, 1], code, U, P, L), prm)
-            sx, sy = mms_source(x[i, 0], x[i, 1], code, U, P, L, prm.mu / rho, rho)
+            # The exact fields once: their pressure gives ρ, and the source is made of them.
+            f = mms_fields(x[i, 0], x[i, 1], code, U, P, L)
+            rho = density(f[2], prm)
+            sx, sy = mms_source(f, prm.mu / rho, rho)
             a[i, 0] += sx
             a[i, 1] += sy
 

@@ -29,7 +29,8 @@ from ..core.eos import density_np
 from ..core.models import Model, params
 from ..core.state import FLUID, WALL, Domain, Particles
 from ..core.terms.forcing import FORCINGS, exact_np
-from .base import Case, block, estimated_spacing, plate_wall_positions, size_estimate, spacing_for
+from .base import (Case, block, estimated_spacing, lattice, plate_wall_positions, size_estimate,
+                   spacing_for)
 
 
 @dataclass(frozen=True)
@@ -66,9 +67,7 @@ def build(model: Model, mu: float, p: MmsParameters) -> Case:
     P = p.pressure * model.rho0 * U * U
     code = FORCINGS["channel" if p.walls else "cells"]
     dx = spacing_for(p.n_particles, L * L, p.spacing, fit=L)
-    n = int(round(L / dx))
-    gx, gy = np.meshgrid((np.arange(n) + 0.5) * dx, (np.arange(n) + 0.5) * dx)
-    x = np.stack([gx.ravel(), gy.ravel()], 1)
+    x = lattice(0.0, L, 0.0, L, dx)
     domain = Domain(0.0, L, 0.0, L, periodic_x=True, periodic_y=not p.walls)
     closed = model.with_(clamp_pressure=False, guard_energy=0.0)
     prm = params(closed, dx=dx, mu=mu, domain=domain, expected_speed=U, gravity=(0.0, 0.0),

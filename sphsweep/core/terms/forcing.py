@@ -32,8 +32,9 @@ FORCINGS = {"none": 0, "cells": 1, "channel": 2}
 
 
 @jit(inline="always")
-def _fields(x, y, code, U, P, L):
-    """u, v, p and the first and second derivatives the source needs, at (x, y)."""
+def fields(x, y, code, U, P, L):
+    """u, v, p and the first and second derivatives the source needs, at (x, y): the tuple
+    (u, v, p, ∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y, ∇²u, ∇²v, ∂p/∂x, ∂p/∂y)."""
     k = 2.0 * math.pi / L
     sa = math.sin(k * x)
     ca = math.cos(k * x)
@@ -71,16 +72,16 @@ def _fields(x, y, code, U, P, L):
 
 
 @jit(inline="always")
-def source(x, y, code, U, P, L, nu, rho):
-    """S = (u·∇)u + ∇p/ρ − ν∇²u at (x, y) (m/s²) for the forcing `code`, ρ = ρ(p(x, y)) (kg/m³)."""
-    u, v, p, ux, uy, vx, vy, lu, lv, px, py = _fields(x, y, code, U, P, L)
+def source_of(f, nu, rho):
+    """S = (u·∇)u + ∇p/ρ − ν∇²u (m/s²) from the `fields` tuple f, ρ = ρ(p) (kg/m³)."""
+    u, v, p, ux, uy, vx, vy, lu, lv, px, py = f
     return (u * ux + v * uy + px / rho - nu * lu, u * vx + v * vy + py / rho - nu * lv)
 
 
-@jit
-def pressure_at(x, y, code, U, P, L):
-    """The manufactured p(x, y) (Pa)."""
-    return _fields(x, y, code, U, P, L)[2]
+@jit(inline="always")
+def source(x, y, code, U, P, L, nu, rho):
+    """S at (x, y) (m/s²) for the forcing `code`, ρ = ρ(p(x, y)) (kg/m³)."""
+    return source_of(fields(x, y, code, U, P, L), nu, rho)
 
 
 def exact_np(x: np.ndarray, code: int, U: float, P: float, L: float) -> tuple[np.ndarray, np.ndarray]:
