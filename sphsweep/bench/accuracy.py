@@ -73,7 +73,14 @@ def main(argv=None) -> int:
     ap.add_argument("--models", default=",".join(MODELS))
     ap.add_argument("--launcher", default=None, help="a Hydra launcher, e.g. joblib")
     ap.add_argument("--quick", action="store_true", help="two coarsest levels, a tenth of the run time")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a Hydra override for every ladder, e.g. --set model.cfl=0.25 (repeatable)")
     args = ap.parse_args(argv)
+    bad_set = [o for o in args.set if "=" not in o or o.startswith("=")]
+    if bad_set:
+        print(f"sphsweep.bench.accuracy: error: --set={bad_set[0]!r} is not allowed; allowed: "
+              "KEY=VALUE, a Hydra override such as model.cfl=0.25", file=sys.stderr)
+        return 2
     scenes = [s for s in args.scenes.split(",") if s]
     unknown = [s for s in scenes if s not in LADDERS]
     if unknown:
@@ -97,7 +104,7 @@ def main(argv=None) -> int:
             extra = [f"scenario.duration={get_scene(VARIANTS.get(scene, (scene,))[0]).defaults['duration'] / 10:g}"]
             if scene == "hydrostatic":
                 extra.append(f"scenario.ramp={get_scene(scene).defaults['ramp'] / 20:g}")
-        results[scene] = run_ladder(scene, args.out, models, levels, extra, args.launcher)
+        results[scene] = run_ladder(scene, args.out, models, levels, [*extra, *args.set], args.launcher)
     from ..io.dataset import write_atomic
 
     ds = collect(results, LADDERS, MODELS,

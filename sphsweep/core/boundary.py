@@ -96,6 +96,26 @@ def wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy):
             v[i, 1] = 0.0
 
 
+@jit(inline="always")
+def backstop_one(x, v, i, prm):
+    """The backstop for fluid particle i (see `wall_backstop`); 1 if it was caught, else 0."""
+    hit = 0
+    if not prm.periodic_x:
+        if x[i, 0] < prm.xmin:
+            x[i, 0] = prm.xmin
+            v[i, 0] = max(v[i, 0], 0.0)
+            hit = 1
+        elif x[i, 0] > prm.xmax:
+            x[i, 0] = prm.xmax
+            v[i, 0] = min(v[i, 0], 0.0)
+            hit = 1
+    if not prm.periodic_y and x[i, 1] < prm.ymin:
+        x[i, 1] = prm.ymin
+        v[i, 1] = max(v[i, 1], 0.0)
+        hit = 1
+    return hit
+
+
 @pjit
 def wall_backstop(x, v, kind, active, prm):
     """Put fluid that crossed the floor or a side wall back on it, outward velocity removed.
@@ -105,23 +125,8 @@ def wall_backstop(x, v, kind, active, prm):
     """
     caught = 0
     for i in numba.prange(x.shape[0]):
-        if not active[i] or kind[i] != FLUID:
-            continue
-        hit = 0
-        if not prm.periodic_x:
-            if x[i, 0] < prm.xmin:
-                x[i, 0] = prm.xmin
-                v[i, 0] = max(v[i, 0], 0.0)
-                hit = 1
-            elif x[i, 0] > prm.xmax:
-                x[i, 0] = prm.xmax
-                v[i, 0] = min(v[i, 0], 0.0)
-                hit = 1
-        if not prm.periodic_y and x[i, 1] < prm.ymin:
-            x[i, 1] = prm.ymin
-            v[i, 1] = max(v[i, 1], 0.0)
-            hit = 1
-        caught += hit
+        if active[i] and kind[i] == FLUID:
+            caught += backstop_one(x, v, i, prm)
     return caught
 
 

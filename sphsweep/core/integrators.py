@@ -37,7 +37,7 @@ import math
 
 import numba
 
-from .boundary import clamp_damp, wall_backstop, wrap_periodic
+from .boundary import backstop_one, clamp_damp, wall_backstop, wrap_periodic
 from .emitters import emit
 from .jit import jit, pjit
 from .params import BOUNDARIES, DENSITY_FORMS
@@ -88,6 +88,44 @@ def drift(pa, dt, prm):
     _drift_arrays(pa.x, pa.v, pa.kind, pa.active, dt)
     if prm.periodic_x or prm.periodic_y:
         wrap_periodic(pa.x, pa.kind, pa.active, prm)
+
+
+@pjit
+def _kick_drift_backstop(x, v, a, rho, drho, kind, active, dt_kick, dt, rho_too, prm):
+    """V += dt_kick a (and ρ += dt_kick dρ/dt if rho_too), X += dt V and the walls' backstop
+    (boundary.wall_backstop) for the active fluid, in one pass; returns the backstop's catches.
+
+    The three per-particle updates of a verlet or leapfrog step's first half, fused: one parallel
+    loop instead of three, each of which cost a thread wake-up and a pass over the arrays (the
+    same arithmetic in the same order as `kick`, `drift` and `backstop`: a leapfrog dam run of
+    300 particles to 0.3 s ends bit-identical).
+    """
+    walls = prm.boundary == WALL_PARTICLES
+    caught = 0
+    for i in numba.prange(x.shape[0]):
+        if not active[i] or kind[i] != FLUID:
+            continue
+        v[i, 0] += dt_kick * a[i, 0]
+        v[i, 1] += dt_kick * a[i, 1]
+        if rho_too:
+            rho[i] += dt_kick * drho[i]
+        x[i, 0] += dt * v[i, 0]
+        x[i, 1] += dt * v[i, 1]
+        if walls:
+            caught += backstop_one(x, v, i, prm)
+    return caught
+
+
+@jit
+def kick_drift(pa, dt_kick, dt, prm, rho_too):
+    """`kick` by dt_kick (ρ too if rho_too), `drift` by dt and `backstop` as one pass
+    (`_kick_drift_backstop`); returns the backstop's catches."""
+    caught = _kick_drift_backstop(pa.x, pa.v, pa.a, pa.rho, pa.drho, pa.kind, pa.active, dt_kick,
+                                  dt, rho_too, prm)
+    if prm.periodic_x or prm.periodic_y:
+        # Along a periodic axis only, where the backstop does nothing: the order does not matter.
+        wrap_periodic(pa.x, pa.kind, pa.active, prm)
+    return caught
 
 
 @jit
@@ -144,9 +182,7 @@ def leapfrog(rhs):
 
     @jit
     def step(pa, g, cs, order, cell_of, prm, table, t, dt):
-        kick(pa, 0.5 * dt, prm)
-        drift(pa, dt, prm)
-        caught = backstop(pa, prm)
+        caught = kick_drift(pa, 0.5 * dt, dt, prm, prm.density_form == CONTINUITY)
         if table.shape[0] > 0:
             emit(pa, table, t + dt, prm)
         gx, gy = gravity_at(prm, t + dt)
@@ -242,9 +278,7 @@ def verlet(rhs):
 
     @jit
     def step(pa, g, cs, order, cell_of, prm, table, t, dt):
-        _kick_arrays(pa.v, pa.a, pa.rho, pa.drho, pa.kind, pa.active, 0.5 * dt, False)
-        drift(pa, dt, prm)
-        caught = backstop(pa, prm)
+        caught = kick_drift(pa, 0.5 * dt, dt, prm, False)
         if table.shape[0] > 0:
             emit(pa, table, t + dt, prm)
         gx, gy = gravity_at(prm, t + dt)

@@ -70,8 +70,12 @@ class Model:
     v_max: float = 0.0
     velocity_damp: float = 1.0
     dt: float = 0.0  # fixed step (s); with timestep=adaptive only the first guess
-    # PySPH's 0.25, 0.125, 0.25 are per smoothing length, which is half our support radius h.
-    cfl: float = 0.125
+    # PySPH's 0.25, 0.125, 0.25 are per smoothing length, which is half our support radius h:
+    # cfl 0.125 is PySPH's. wcsph takes twice that (issue 16, docs/stability.md "The default
+    # step"): `verlet` is neutral to 7.3 × it in the linear analysis, every accuracy-ladder error
+    # stayed within 3 % of its value at 0.125 up to 0.25 (and grew nowhere up to 0.5), and the
+    # stability map at the new default is stable on every cell at safety ≤ 1.
+    cfl: float = 0.25
     visc_number: float = 0.03125
     force_number: float = 0.177
     safety: float = 1.0
@@ -127,6 +131,7 @@ MODELS: dict[str, Model] = {
         # stable at visc_number 0.1 and blew up at 0.15 (measured); half the edge, twice the
         # default's step.
         visc_number=0.0625,
+        cfl=0.125,  # PySPH's; the report's integrator is not `verlet` (its map: docs/stability.md)
         guard_speed_factor=10.0,  # 10 × V_max
         guard_density=50.0,  # the ideal gas here compresses several-fold under its own weight
         notes={

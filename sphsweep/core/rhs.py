@@ -9,7 +9,8 @@
 2. ρ by summation (the summation form), or, for the `verlet` integrator (sw.split_rate), ρ advanced
    by dt_rho (s) with dρ/dt at the step's midpoint x − dt_rho/2 · v (the rate pass): the density
    half of the Störmer–Verlet step, taken before the pressure that depends on it;
-3. p = p(ρ) (eos.py); the wall particles' extrapolated states (boundary.wall_pressure);
+3. p = p(ρ) (eos.py; in the density update's pass with the split rate); the wall particles'
+   extrapolated states (boundary.wall_pressure);
 4. the force pass (passes.pair_pass): a, and dρ/dt in the continuity form unless split off.
 
 gx, gy (m/s²): the body force now; it enters the walls' hydrostatic correction always and a only if
@@ -23,7 +24,7 @@ from typing import NamedTuple
 import numba
 
 from .boundary import wall_pressure
-from .eos import density, update_pressure
+from .eos import density, pressure, update_pressure
 from .jit import jit, pjit
 from .neighbours import build_grid, build_wet_grid
 from .params import BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS
@@ -96,11 +97,14 @@ def gravity_at(prm, t):
 
 
 @pjit
-def advance_density(rho, drho, kind, active, dt):
-    """ρ += dt dρ/dt for the active fluid (rho, drho (N,) kg/m³, kg/m³/s; dt s)."""
+def advance_density(rho, drho, p, kind, active, dt, prm):
+    """ρ += dt dρ/dt, then p = p(ρ) (eos.py), for the active fluid (rho, drho, p (N,) kg/m³,
+    kg/m³/s, Pa; dt s): eos.update_pressure fused into the same pass over the particles (Tait's
+    power is then computed per particle rather than in a vectorised loop: the last bits differ)."""
     for i in numba.prange(rho.shape[0]):
         if active[i] and kind[i] == FLUID:
             rho[i] += dt * drho[i]
+            p[i] = pressure(rho[i], prm)
 
 
 @pjit
@@ -139,8 +143,9 @@ def make_rhs(sw: Switches):
             # The walls' densities are those of the last evaluation (they follow from the fluid's
             # pressure, which has not moved yet).
             rate(pa, g, cell_start, order, cell_of, n_grid, prm, 0.0, 0.0, 0.5 * dt_rho)
-            advance_density(pa.rho, pa.drho, pa.kind, pa.active, dt_rho)
-        update_pressure(pa.rho, pa.p, pa.kind, pa.active, prm)
+            advance_density(pa.rho, pa.drho, pa.p, pa.kind, pa.active, dt_rho, prm)
+        else:
+            update_pressure(pa.rho, pa.p, pa.kind, pa.active, prm)
         if walls:
             wall_pressure(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy)
         bx, by = (gx, gy) if body else (0.0, 0.0)

@@ -5,6 +5,7 @@ per-particle density update against numpy."""
 import numpy as np
 import pytest
 
+from sphsweep.core.eos import pressure_np
 from sphsweep.core.rhs import advance_density
 from sphsweep.core.models import get_model
 from sphsweep.core.solver import Solver
@@ -47,15 +48,23 @@ def test_leapfrog_wall_bounce_gains_energy():
 
 
 def test_density_update_matches_numpy():
+    # ρ += dt dρ/dt and then p = p(ρ) in the same pass, for the active fluid only.
+    prm = get_scene("dam").build(get_model("wcsph"), 0.25, n_particles=100).params
     rng = np.random.default_rng(5)
     n = 9000
     kind = np.where(rng.random(n) < 0.3, WALL, FLUID).astype(np.int8)
     active = rng.random(n) < 0.9
     rho = 1000 * (1 + rng.uniform(-0.02, 0.02, n))
     drho = rng.normal(0, 50, n)
-    want = np.where(active & (kind == FLUID), rho + 1e-3 * drho, rho)
-    advance_density(rho, drho, kind, active, 1e-3)
+    p = rng.normal(0, 1e3, n)
+    moved = active & (kind == FLUID)
+    want = np.where(moved, rho + 1e-3 * drho, rho)
+    want_p = np.where(moved, pressure_np(want, prm), p)
+    advance_density(rho, drho, p, kind, active, 1e-3, prm)
     np.testing.assert_array_equal(rho, want)
+    # Tait's power in numba and numpy differ in the last bits.
+    np.testing.assert_allclose(p, want_p, rtol=1e-12, atol=1e-9)
+    assert np.array_equal(p[~moved], want_p[~moved])
 
 
 def test_verlet_with_summation_density_is_refused_before_any_compute():
