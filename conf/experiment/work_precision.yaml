@@ -12,8 +12,9 @@ hydra:
   sweeper:
     params:
       +scenario: martin_moyce,taylor_green,hydrostatic
-      scenario.n_particles: 100,400,1600,6400
-      +solver: wcsph,wcsph_safety05,wcsph_spiky,wcsph_muller_pressure,wcsph_leapfrog,wcsph_symplectic,wcsph_h3,paper,paper_safety05,paper_report3d
+      # 6,400 (python -m sphsweep.bench.work_precision --full) is 7/8 of the full grid's run time.
+      scenario.n_particles: 100,400,1600
+      +solver: wcsph,wcsph_safety05,wcsph_safety2,wcsph_spiky,wcsph_muller_pressure,wcsph_leapfrog,wcsph_symplectic,wcsph_h3,wcsph_shifting,wcsph_corrected,paper,paper_safety05,paper_report3d
 recording: false
 progress: false
 snapshots: 1

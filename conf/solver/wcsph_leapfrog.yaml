@@ -6,3 +6,6 @@ defaults:
   - override /model: wcsph
 model:
   integrator: leapfrog
+  # PySPH's CFL number: wcsph's 0.25 is verlet's; leapfrog's linear edge is 1.01 x 0.125
+  # (docs/stability.md), so at 0.25 it would run past it.
+  cfl: 0.125

@@ -17,8 +17,9 @@ from .accuracy import TARGETS
 
 # The dataset's order along scene and solver (conf/experiment/work_precision.yaml's sweep).
 SCENES = ("martin_moyce", "taylor_green", "hydrostatic")
-SOLVERS = ("wcsph", "wcsph_safety05", "wcsph_spiky", "wcsph_muller_pressure", "wcsph_leapfrog",
-           "wcsph_symplectic", "wcsph_h3", "paper", "paper_safety05", "paper_report3d")
+SOLVERS = ("wcsph", "wcsph_safety05", "wcsph_safety2", "wcsph_spiky", "wcsph_muller_pressure",
+           "wcsph_leapfrog", "wcsph_symplectic", "wcsph_h3", "wcsph_shifting", "wcsph_corrected",
+           "paper", "paper_safety05", "paper_report3d")
 
 
 def collect_cases(sweep: Path) -> list[dict]:
@@ -130,6 +131,54 @@ def to_dataset(rows, scaling, naive, command: str) -> xr.Dataset:
     return ds
 
 
+# The wcsph defaults and the variants of the sweep that change one of them (conf/solver/).
+DEFAULT_AXES = (
+    ("step: safety 1 (CFL number 0.25)", ("wcsph_safety05", "wcsph_safety2")),
+    ("integrator: verlet", ("wcsph_leapfrog", "wcsph_symplectic")),
+    ("h/dx: 2.5", ("wcsph_h3",)),
+    ("shifting: off, standard operators", ("wcsph_shifting", "wcsph_corrected")),
+)
+
+
+def defaults_table(ds) -> str:
+    """Each wcsph default against the variants that change it, per scene: error and stepping wall
+    time of the variant over the default's at each level, and how many of the default's points a
+    variant's point dominates (as cheap or cheaper and as accurate or more, one of them strictly).
+    Markdown; empty if the sweep has no `wcsph` runs."""
+    if "wcsph" not in ds["solver"].values:
+        return ""
+    out = ["| default | variant | scene | error, variant / default (by level) | wall, variant / "
+           "default | default points dominated | default points on the front |",
+           "|---|---|---|---|---|---:|---:|"]
+
+    def points(c, sv):
+        ok = c["status"].sel(solver=sv) == "completed"
+        return [(float(w), float(e)) for w, e, o in zip(c["wall_time"].sel(solver=sv).values,
+                                                          c["error"].sel(solver=sv).values, ok.values)
+                if o and math.isfinite(float(e))]
+
+    for axis, variants in DEFAULT_AXES:
+        for sv in variants:
+            if sv not in ds["solver"].values:
+                continue
+            for sc in ds["scene"].values:
+                c = ds.sel(scene=sc)
+                base, alt = c.sel(solver="wcsph"), c.sel(solver=sv)
+                er = [f"{float(a) / float(b):.2f}" if str(sa) == "completed" and str(sb) == "completed"
+                      and float(b) > 0 else (str(sa) or "–")
+                      for a, b, sa, sb in zip(alt["error"].values, base["error"].values,
+                                              alt["status"].values, base["status"].values)]
+                wr = [f"{float(a) / float(b):.2f}" if float(b) > 0 and math.isfinite(float(a)) else "–"
+                      for a, b in zip(alt["wall_time"].values, base["wall_time"].values)]
+                dp = points(c, "wcsph")
+                ap = points(c, sv)
+                dom = sum(any(w2 <= w and e2 <= e and (w2 < w or e2 < e) for w2, e2 in ap) for w, e in dp)
+                front = int(c["pareto"].sel(solver="wcsph").sum())
+                out.append(f"| {axis} | {sv} | {sc} | {' / '.join(er)} | {' / '.join(wr)} | "
+                           f"{dom} of {len(dp)} | {front} of {len(dp)} |")
+    return "\n".join(out)
+
+
 def table(ds, rows) -> str:
     """The markdown tables of docs/work-precision.md: every run, the cheapest configuration meeting each
     scene's target, and the scaling run."""
@@ -167,6 +216,9 @@ def table(ds, rows) -> str:
         best = f"{c['solver'].values[j]} at {int(c['n_fluid'].values[j, k]):,} ({float(e.values[j, k]):.3g})"
         dom, tot = dominance(rows, str(sc))
         out.append(f"| {sc} | {str(c['target_name'].values)} ≤ {tgt:g} | {cheap} | {cheap_w} | {best} | {dom} of {tot} |")
+    defaults = defaults_table(ds)
+    if defaults:
+        out += ["", defaults]
     if "size" in ds.coords:
         out += ["", "| fluid particles | total (with walls) | ns / particle-step | particle-steps/s | × naive | peak B / particle |",
                 "|---:|---:|---:|---:|---:|---:|"]

@@ -121,8 +121,49 @@ def _run_tree(tree: Path, options: list[str]) -> list[dict]:
     return [json.loads(line) for line in done.stdout.splitlines() if line.startswith("{")]
 
 
-def compare(rev: str, rounds: int, options: list[str], out: Path | None) -> list[dict]:
-    """Time commit `rev` and the working tree in alternating processes; print and return the ratios."""
+# Simulated time per wall second, with each tree's own default step: written against the API that
+# ebc35c3 and later share (get_scene, get_model, Solver.advance_to), so any such REV runs it.
+SIM_SNIPPET = """
+import json, sys, time, numba
+from sphsweep.core.models import get_model
+from sphsweep.core.solver import Solver
+from sphsweep.scenes import get_scene
+n, threads, mu, t_warm, span, repeats = int(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5]), int(sys.argv[6])
+numba.set_num_threads(threads)
+best = None
+for _ in range(repeats):
+    case = get_scene("dam").build(get_model("wcsph"), mu, n_particles=n)
+    s = Solver(case.particles, case.domain, case.params, case.emitters)
+    s.advance_to(t_warm)
+    w0, k0 = s.wall_s, s.step_count
+    s.advance_to(t_warm + span)
+    d = dict(n_particles=int(case.info["n_fluid"]), threads=threads, viscosity=mu, t_warm=t_warm,
+             span_s=span, wall_s=s.wall_s - w0, steps=s.step_count - k0)
+    if best is None or d["wall_s"] < best["wall_s"]:
+        best = d
+best["sim_s_per_wall_s"] = best["span_s"] / best["wall_s"]
+print(json.dumps(best))
+"""
+
+
+def _sim_tree(tree: Path, n: int, threads: int, mu: float, t_warm: float, span: float,
+              repeats: int) -> dict:
+    """Simulated seconds per wall second of the dam at n in one process of `tree` (best of repeats)."""
+    env = dict(os.environ, PYTHONPATH=str(tree) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    done = subprocess.run([sys.executable, "-c", SIM_SNIPPET, str(n), str(threads), str(mu),
+                           str(t_warm), str(span), str(repeats)], cwd=tree, env=env,
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        tail = "\n".join(done.stderr.strip().splitlines()[-5:])
+        raise SystemExit(f"sphsweep.bench.speed: error: the simulated-time run of {tree} failed:\n{tail}")
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def compare(rev: str, rounds: int, options: list[str], out: Path | None, sim: tuple | None = None) -> list[dict]:
+    """Time commit `rev` and the working tree in alternating processes; print and return the ratios.
+
+    sim: (sizes, threads, t_warm, span, repeats) to also time simulated seconds per wall second of
+    the dam (μ = 0.25) with each tree's own default step, or None."""
     root = Path(__file__).resolve().parents[2]
     sha = _git(root, "rev-parse", "--verify", f"{rev}^{{commit}}")
     head = _git(root, "describe", "--always", "--dirty")
@@ -132,16 +173,23 @@ def compare(rev: str, rounds: int, options: list[str], out: Path | None) -> list
     base = work / "tree"
     _git(root, "worktree", "add", "--detach", str(base), sha)
     runs = {"baseline": [], "working": []}
+    sims = {"baseline": {}, "working": {}}
     try:
         for r in range(rounds):
             for name, tree in (("baseline", base), ("working", root)):
-                runs[name].append({tuple(d[k] for k in KEY): d for d in _run_tree(tree, options)})
+                if options:
+                    runs[name].append({tuple(d[k] for k in KEY): d for d in _run_tree(tree, options)})
+                if sim:
+                    sizes, threads, t_warm, span, repeats = sim
+                    for n in sizes:
+                        d = _sim_tree(tree, n, threads, 0.25, t_warm, span, repeats)
+                        sims[name].setdefault(n, []).append(d)
                 print(f"round {r + 1}/{rounds}: {name} done", file=sys.stderr, flush=True)
     finally:
         _git(root, "worktree", "remove", "--force", str(base))
         shutil.rmtree(work, ignore_errors=True)
     lines = []
-    for key in runs["working"][0]:
+    for key in (runs["working"][0] if runs["working"] else ()):
         if not all(key in run for run in runs["baseline"] + runs["working"]):
             continue
         stats = {}
@@ -154,11 +202,31 @@ def compare(rev: str, rounds: int, options: list[str], out: Path | None) -> list
                           working_median=stats["working"][1],
                           ratio_best=stats["working"][0] / stats["baseline"][0],
                           ratio_median=stats["working"][1] / stats["baseline"][1]))
+    for n in sims["working"]:
+        best = {name: max(sims[name][n], key=lambda d: d["sim_s_per_wall_s"]) for name in sims}
+        med = {name: statistics.median(d["sim_s_per_wall_s"] for d in sims[name][n]) for name in sims}
+        lines.append(dict(measure="sim_s_per_wall_s", n_particles=best["working"]["n_particles"],
+                          threads=best["working"]["threads"], viscosity=0.25, baseline=rev,
+                          baseline_commit=sha[:12], working=head, rounds=rounds,
+                          t_warm=best["working"]["t_warm"], span_s=best["working"]["span_s"],
+                          baseline_steps=best["baseline"]["steps"], working_steps=best["working"]["steps"],
+                          baseline_best=best["baseline"]["sim_s_per_wall_s"],
+                          working_best=best["working"]["sim_s_per_wall_s"],
+                          baseline_median=med["baseline"], working_median=med["working"],
+                          ratio_best=best["working"]["sim_s_per_wall_s"] / best["baseline"]["sim_s_per_wall_s"],
+                          ratio_median=med["working"] / med["baseline"]))
     print(f"fluid particle-steps per second, working tree {head} against {rev} ({sha[:12]}), "
           f"{rounds} alternating rounds; best of all repeats, median of the rounds' medians")
     print(f"{'model':6s} {'integrator':16s} {'n':>6s} {'thr':>3s} {'mu':>5s} "
           f"{'REV best':>9s} {'now best':>9s} {'ratio':>6s} {'REV med':>9s} {'now med':>9s} {'ratio':>6s}")
     for d in lines:
+        if d.get("measure") == "sim_s_per_wall_s":
+            print(f"simulated s per wall s, dam {d['n_particles']} fluid, {d['threads']} thr, "
+                  f"{d['span_s']:g} s from {d['t_warm']:g} s: REV best {d['baseline_best']:.4f} "
+                  f"({d['baseline_steps']} steps), now {d['working_best']:.4f} ({d['working_steps']} "
+                  f"steps), ratio {d['ratio_best']:.3f}; medians {d['baseline_median']:.4f} / "
+                  f"{d['working_median']:.4f}, ratio {d['ratio_median']:.3f}")
+            continue
         print(f"{d['model']:6s} {d['integrator']:16s} {d['n_particles']:6d} {d['threads']:3d} "
               f"{d['viscosity']:5.2f} {d['baseline_best'] / 1e6:8.2f}M {d['working_best'] / 1e6:8.2f}M "
               f"{d['ratio_best']:6.3f} {d['baseline_median'] / 1e6:8.2f}M "
@@ -189,12 +257,29 @@ def main(argv=None):
                          "the ratios working tree / REV")
     ap.add_argument("--rounds", type=int, default=3,
                     help="with --baseline: alternations of the two trees (default 3)")
+    ap.add_argument("--sim-span", type=float, default=0.0, metavar="S",
+                    help="with --baseline: also time S simulated seconds of the dam (μ = 0.25, "
+                         "after --sim-warm) at each size with each tree's own default step, "
+                         "simulated seconds per wall second (the step included)")
+    ap.add_argument("--sim-warm", type=float, default=0.05, metavar="S")
+    ap.add_argument("--sim-only", action="store_true",
+                    help="with --baseline and --sim-span: the simulated-time runs alone")
     args = ap.parse_args(argv)
+    for key in ("repeats", "rounds", "steps"):
+        if not getattr(args, key) >= 1:
+            raise SystemExit(f"sphsweep.bench.speed: error: --{key}: must be ≥ 1, got {getattr(args, key)}")
+    if not (args.sim_span >= 0 and args.sim_warm >= 0):
+        raise SystemExit(f"sphsweep.bench.speed: error: --sim-span and --sim-warm: must be ≥ 0, got "
+                         f"{args.sim_span}, {args.sim_warm}")
     if args.baseline:
         options = ["--repeats", str(args.repeats), "--steps", str(args.steps),
                    "--sizes", *map(str, args.sizes), "--threads", *map(str, args.threads),
                    "--integrators", *args.integrators]
-        compare(args.baseline, args.rounds, options, args.out)
+        sim = ((tuple(args.sizes), max(args.threads), args.sim_warm, args.sim_span, args.repeats)
+               if args.sim_span > 0 else None)
+        if args.sim_only and not sim:
+            raise SystemExit("sphsweep.bench.speed: error: --sim-only: needs --sim-span > 0")
+        compare(args.baseline, args.rounds, [] if args.sim_only else options, args.out, sim)
         return
     host = dict(machine=platform.machine(), cpus=os.cpu_count(), numba=numba.__version__,
                 numpy=np.__version__, threading_layer=None)

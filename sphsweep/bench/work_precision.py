@@ -3,9 +3,10 @@
 Runs, into --out (default outputs/bench):
 
 1. the Hydra sweep `python -m sphsweep +experiment=work_precision` (conf/experiment/
-   work_precision.yaml: the validation scenes martin_moyce, taylor_green, hydrostatic × four
-   particle counts × the solver variants of conf/solver/: kernel, pressure form, integrator,
-   h/dx, time-step safety factor, and the `paper` model) into OUT/sweep;
+   work_precision.yaml: the validation scenes martin_moyce, taylor_green, hydrostatic × 100, 400
+   and 1,600 fluid particles (`--full`: 6,400 too) × the solver variants of conf/solver/: kernel,
+   pressure form, integrator, h/dx, time-step safety factor, shifting, corrected operators, and
+   the `paper` model) into OUT/sweep;
 2. a scaling run: the wcsph dam break from 500 to 200,000 fluid particles, each in a fresh process,
    giving the stepping cost per particle-step and the peak memory per particle;
 3. the naive O(N²) numpy loop of the report (bench/naive.py) at the sizes where it finishes,
@@ -33,6 +34,8 @@ from pathlib import Path
 from ..analysis.work_precision import collect_cases, table, to_dataset
 
 LEVELS = (100, 400, 1600, 6400)
+# --full: the fourth level (conf/experiment/work_precision.yaml runs the first three).
+FULL = ["scenario.n_particles=" + ",".join(str(n) for n in LEVELS)]
 SCALING = (500, 2000, 8000, 32000, 128000, 200000)
 NAIVE = (500, 1000, 2000, 5000)
 QUICK = ["+scenario=taylor_green", "scenario.n_particles=100,400", "+solver=wcsph,paper",
@@ -107,6 +110,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("outputs/bench"))
     ap.add_argument("--quick", action="store_true", help="a tiny ladder (taylor_green, 2 sizes, 2 solvers)")
+    ap.add_argument("--full", action="store_true",
+                    help="the full grid: 6,400 particles too (about 8 x the default grid's run time)")
     ap.add_argument("--collect", type=Path, default=None, help="collect an existing sweep folder only")
     ap.add_argument("--skip-scaling", action="store_true")
     ap.add_argument("--steps", type=int, default=20, help="steps per size of the scaling run")
@@ -116,7 +121,10 @@ def main(argv=None) -> int:
         print(json.dumps(scaling_case(args.scaling_case, args.steps)))
         return 0
     args.out.mkdir(parents=True, exist_ok=True)
-    sweep = args.collect or run_sweep(args.out, QUICK if args.quick else ())
+    if args.quick and args.full:
+        print("sphsweep.bench.work_precision: error: --quick and --full: pick one", file=sys.stderr)
+        return 2
+    sweep = args.collect or run_sweep(args.out, QUICK if args.quick else FULL if args.full else ())
     scaling, naive = [], []
     if not args.skip_scaling:
         scaling = run_scaling((500, 2000) if args.quick else SCALING, args.steps)

@@ -72,9 +72,10 @@ class Model:
     dt: float = 0.0  # fixed step (s); with timestep=adaptive only the first guess
     # PySPH's 0.25, 0.125, 0.25 are per smoothing length, which is half our support radius h:
     # cfl 0.125 is PySPH's. wcsph takes twice that (issue 16, docs/stability.md "The default
-    # step"): `verlet` is neutral to 7.3 × it in the linear analysis, every accuracy-ladder error
-    # stayed within 3 % of its value at 0.125 up to 0.25 (and grew nowhere up to 0.5), and the
-    # stability map at the new default is stable on every cell at safety ≤ 1.
+    # step"): `verlet` is neutral to 7.3 × it in the linear analysis, no accuracy-ladder error grew
+    # by more than 2.2 % from its value at 0.125 up to 0.5 (docs/accuracy.md), and the stability
+    # map is stable on every cell at safety ≤ 1 of it. leapfrog and symplectic_euler need 0.125
+    # (their edge is 1.01 × it; conf/solver/wcsph_leapfrog.yaml sets it).
     cfl: float = 0.25
     visc_number: float = 0.03125
     force_number: float = 0.177

@@ -26,11 +26,13 @@ def test_a_lone_particle_falls_freely_and_lands_at_sqrt_2H_over_g():
     # particles): no neighbour within h, so pressure, viscosity, δ-SPH and the wall terms are all
     # zero and it falls under gravity alone: y = H − ½ g t², landing at t = √(2H/g) = 0.4515 s at
     # −√(2gH) = −4.429 m/s. Störmer–Verlet integrates a constant acceleration exactly, so the only
-    # error is round-off over the ~3,400 steps (measured 4e-16 m, 1e-14 m/s): 1e-9 m and 1e-8 m/s
+    # error is round-off over the ~1,700 steps (measured 4e-16 m, 1e-14 m/s): 1e-9 m and 1e-8 m/s
     # are far above that and far below the 8 cm (and 0.2 m/s) a g of 9.0 would make at landing.
+    # The box's floor is 1 mm below y = 0: a particle that lands on the wall line itself is caught
+    # by the backstop when round-off puts it 1e-16 m below it (boundary.wall_backstop).
     H = 1.0
     model = get_model("wcsph")
-    domain = Domain(0.0, 1.0, 0.0, 2.0)
+    domain = Domain(0.0, 1.0, -1e-3, 2.0)
     dx = 0.02
     prm = params(model, dx=dx, mu=0.0, domain=domain, expected_speed=math.sqrt(2 * G * H))
     one = Particles(x=np.array([[0.5, H]]), v=np.zeros((1, 2)), rho=np.array([RHO]),
@@ -46,7 +48,7 @@ def test_a_lone_particle_falls_freely_and_lands_at_sqrt_2H_over_g():
     np.testing.assert_allclose(y, H - 0.5 * G * t**2, rtol=0, atol=1e-9)
     np.testing.assert_allclose(vy, -G * t, rtol=0, atol=1e-8)
     assert np.all(x == 0.5) and np.all(vx == 0.0)  # nothing pushes it sideways
-    # On the floor at t_land, not before: it was above it at the previous output (y = 0.1 m).
+    # At y = 0 at t_land, not before: it was above it at the previous output (y = 0.1 m).
     assert abs(y[-1]) < 1e-9 and y[-2] > 0.05
     assert vy[-1] == pytest.approx(-math.sqrt(2 * G * H), abs=1e-8)
     assert res.wall_catches == 0  # it reached the floor line, it did not cross it
