@@ -668,7 +668,7 @@ def stability_map_figure(ds, scenario: str, model: str, path: Path) -> Path | No
     if axis == "model_safety":
         handles += [Line2D([], [], color="black", ls="-", label="predicted edge (linear, at rest)"),
                     Line2D([], [], color="black", ls="--", label="predicted edge (with the flow's speed)"),
-                    Line2D([], [], color="grey", ls=":", lw=2, label="published limits (safety 1)"),
+                    Line2D([], [], color="grey", ls=":", lw=2, label="the default limits (safety 1)"),
                     Line2D([], [], color="black", ls="", marker="^", label="edge above the axis (open: with flow)")]
     elif axis == "model_dt":
         handles += [Line2D([], [], color="black", ls="-", label="predicted dt limit (linear)"),
@@ -685,26 +685,40 @@ def stability_map_figure(ds, scenario: str, model: str, path: Path) -> Path | No
 def work_precision_figure(ds, path: Path) -> Path:
     """Error against stepping wall time (s), log-log, one panel per scene of the work-precision
     dataset (work_precision.to_dataset): a line per solver over its particle counts (dashed: the
-    paper model), the Pareto front, the scene's target."""
+    paper model; the same colour and marker for a solver in every panel), the Pareto front, the
+    scene's target; one legend for the figure, a solver that never completed in a scene marked
+    so in it."""
     scenes = list(ds["scene"].values)
-    fig, axes = plt.subplots(1, len(scenes), figsize=(5.2 * len(scenes), 4.4), squeeze=False,
+    solvers = [str(v) for v in ds["solver"].values]
+    cmap = plt.get_cmap("tab20")
+    markers = "osD^v<>ph*Xd8"
+    style = {sv: dict(color=cmap(i % 20), marker=markers[i % len(markers)],
+                      ls="--" if sv.startswith("paper") else "-") for i, sv in enumerate(solvers)}
+    fig, axes = plt.subplots(1, len(scenes), figsize=(5.0 * len(scenes) + 2.2, 4.4), squeeze=False,
                              layout="constrained")
+    never = {sv: [] for sv in solvers}
     for ax, sc in zip(axes[0], scenes):
         c = ds.sel(scene=sc)
-        for sv in c["solver"].values:
+        for sv in solvers:
             w, e = c["wall_time"].sel(solver=sv).values, c["error"].sel(solver=sv).values
             ok = np.isfinite(w) & np.isfinite(e) & (e > 0) & (c["status"].sel(solver=sv).values == "completed")
             if ok.any():
-                ax.loglog(w[ok], e[ok], "--" if str(sv).startswith("paper") else "-", marker="o",
-                          ms=3, label=str(sv))
+                ax.loglog(w[ok], e[ok], ms=4, lw=1.2, **style[sv])
+            elif any(str(v) for v in c["status"].sel(solver=sv).values):
+                never[sv].append(str(sc))
         on = c["pareto"].values == 1
         w, e = c["wall_time"].values[on], c["error"].values[on]
         o = np.argsort(w)
-        ax.step(w[o], e[o], "k-", where="post", lw=2, alpha=0.35, label="Pareto front")
-        ax.axhline(float(c["target"]), color="r", ls=":", label=f"target {float(c['target']):g}")
+        ax.step(w[o], e[o], "k-", where="post", lw=2, alpha=0.35)
+        ax.axhline(float(c["target"]), color="r", ls=":")
         ax.set(title=f"{sc}: {str(c['target_name'].values)}", xlabel="stepping wall time (s)",
                ylabel="error (–)")
-    axes[0][0].legend(fontsize=7)
+    handles = [Line2D([], [], ms=4, lw=1.2, **style[sv],
+                      label=sv + (f" (diverged: {', '.join(never[sv])})" if never[sv] else ""))
+               for sv in solvers]
+    handles += [Line2D([], [], color="k", lw=2, alpha=0.35, label="Pareto front"),
+                Line2D([], [], color="r", ls=":", label="target")]
+    fig.legend(handles=handles, loc="outside right center", fontsize=7)
     return _save(fig, path, 110)
 
 
