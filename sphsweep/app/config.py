@@ -10,6 +10,7 @@ to Hydra for conf/scenario/*.yaml and conf/config.yaml to point to.
 """
 
 import functools
+import logging
 import math
 from dataclasses import MISSING as NO_DEFAULT
 from dataclasses import asdict, dataclass, field, fields, make_dataclass
@@ -59,6 +60,10 @@ def _model_fields():
     return out
 
 
+# leapfrog's and symplectic Euler's linear edge with ρ kicked beside V: 1.01 × PySPH's CFL number
+# 0.125 with the Wendland kernel, δ-SPH and the artificial viscosity (docs/stability.md).
+KICK_DRIFT_CFL_EDGE = 1.01 * 0.125
+
 _ModelFields = make_dataclass("_ModelFields", _model_fields())
 
 
@@ -97,6 +102,15 @@ class ModelConfig(_ModelFields):
             raise ConfigError("model.integrator", self.integrator,
                               f"one of {sorted(set(INTEGRATORS) - {'verlet'})} with "
                               f"model.density={self.density} (verlet integrates the continuity density)")
+        edge = KICK_DRIFT_CFL_EDGE
+        if (self.integrator in ("leapfrog", "symplectic_euler") and self.timestep == "adaptive"
+                and self.eos == "tait" and self.cfl * self.safety > edge):
+            # A warning, not a refusal: the stability map runs such cases on purpose.
+            logging.getLogger("sphsweep").warning(
+                "model.cfl=%g × model.safety=%g with model.integrator=%s is past its linear "
+                "stability edge, CFL %g (docs/stability.md; wcsph's 0.25 is verlet's): "
+                "+solver=wcsph_%s sets model.cfl=0.125", self.cfl, self.safety, self.integrator,
+                edge, "leapfrog" if self.integrator == "leapfrog" else "symplectic")
 
     def build(self) -> Model:
         """The core `Model` these values describe (the preset's notes kept)."""

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numba
 import numpy as np
+import yaml
 
 from ..core.models import get_model
 from ..core.solver import Solver
@@ -39,10 +40,16 @@ from ..scenes import get_scene
 from .naive import naive_paper_step
 
 
+# Model overrides of every configuration (--set KEY=VALUE), e.g. the corrected operators' cost.
+OVERRIDES: dict = {}
+
+
 def build(model: str, n: int, mu: float, integrator: str | None = None):
     m = get_model(model)
     if integrator:
         m = m.with_(integrator=integrator)
+    if OVERRIDES and model == "wcsph":
+        m = m.with_(**OVERRIDES)
     case = get_scene("dam").build(m, mu, n_particles=n)
     return case, Solver(case.particles, case.domain, case.params, case.emitters)
 
@@ -69,6 +76,7 @@ def measure(model: str, n: int, mu: float, threads: int, steps: int, repeats: in
         fl = s.state.fluid
         nnb.append(float(s.state.nnb[fl].mean()))
     return dict(model=model, integrator=integrator or get_model(model).integrator, scene="dam",
+                overrides=dict(OVERRIDES) if model == "wcsph" else {},
                 n_particles=int(case.info["n_fluid"]),
                 n_wall=int(case.info["n_wall"]), threads=threads, viscosity=mu, steps=steps,
                 repeats=repeats, wall_s=min(walls), wall_s_median=statistics.median(walls),
@@ -262,6 +270,9 @@ def main(argv=None):
                          "after --sim-warm) at each size with each tree's own default step, "
                          "simulated seconds per wall second (the step included)")
     ap.add_argument("--sim-warm", type=float, default=0.05, metavar="S")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a wcsph model field for every configuration, e.g. --set operators=corrected "
+                         "(repeatable; with --baseline, REV's bench must know --set too)")
     ap.add_argument("--sim-only", action="store_true",
                     help="with --baseline and --sim-span: the simulated-time runs alone")
     args = ap.parse_args(argv)
@@ -271,10 +282,21 @@ def main(argv=None):
     if not (args.sim_span >= 0 and args.sim_warm >= 0):
         raise SystemExit(f"sphsweep.bench.speed: error: --sim-span and --sim-warm: must be ≥ 0, got "
                          f"{args.sim_span}, {args.sim_warm}")
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise SystemExit(f"sphsweep.bench.speed: error: --set={item!r} is not allowed; allowed: "
+                             "KEY=VALUE with KEY a model field, e.g. operators=corrected")
+        OVERRIDES[key] = yaml.safe_load(value)
+    if OVERRIDES:
+        try:
+            get_model("wcsph").with_(**OVERRIDES)
+        except (ValueError, TypeError) as e:
+            raise SystemExit(f"sphsweep.bench.speed: error: --set: {e}")
     if args.baseline:
         options = ["--repeats", str(args.repeats), "--steps", str(args.steps),
                    "--sizes", *map(str, args.sizes), "--threads", *map(str, args.threads),
-                   "--integrators", *args.integrators]
+                   "--integrators", *args.integrators, *(f"--set={o}" for o in args.set)]
         sim = ((tuple(args.sizes), max(args.threads), args.sim_warm, args.sim_span, args.repeats)
                if args.sim_span > 0 else None)
         if args.sim_only and not sim:

@@ -75,7 +75,7 @@ class Model:
     # step"): `verlet` is neutral to 7.3 × it in the linear analysis, no accuracy-ladder error grew
     # by more than 2.2 % from its value at 0.125 up to 0.5 (docs/accuracy.md), and the stability
     # map is stable on every cell at safety ≤ 1 of it. leapfrog and symplectic_euler need 0.125
-    # (their edge is 1.01 × it; conf/solver/wcsph_leapfrog.yaml sets it).
+    # (their edge is 1.01 × it; conf/solver/wcsph_leapfrog.yaml sets it, app/config.py warns).
     cfl: float = 0.25
     visc_number: float = 0.03125
     force_number: float = 0.177

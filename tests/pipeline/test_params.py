@@ -105,3 +105,16 @@ def test_schema_is_the_scene_dataclass(name):
 def test_scenario_files_hold_no_values(path):
     assert path.stem in SCENES
     assert set(yaml.safe_load(path.read_text())) == {"defaults"}
+
+
+def test_leapfrog_past_its_edge_is_warned_not_refused(hydra_conf, caplog):
+    # wcsph's CFL number 0.25 is verlet's; leapfrog's edge is 1.01 × 0.125 (docs/stability.md).
+    with caplog.at_level("WARNING", logger="sphsweep"):
+        cfg = run("+scenario=dam", "model.integrator=leapfrog")
+    assert cfg.model.integrator == "leapfrog" and cfg.model.cfl == 0.25
+    assert "past its linear stability edge" in caplog.text and "+solver=wcsph_leapfrog" in caplog.text
+    caplog.clear()
+    with caplog.at_level("WARNING", logger="sphsweep"):
+        assert run("+scenario=dam", "+solver=wcsph_leapfrog").model.cfl == 0.125
+        run("+scenario=dam")
+    assert "stability edge" not in caplog.text

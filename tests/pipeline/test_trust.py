@@ -206,8 +206,10 @@ def test_a_failing_single_run_exits_1(tmp_path):
 def test_joblib_sweep_interrupted_exits_128_plus_signal(tmp_path, sig, code):
     # ebc35c3: tracebacks and exit 1 (SIGTERM) or -2 (SIGINT) under the joblib launcher.
     env = dict(os.environ, NUMBA_NUM_THREADS="1", HYDRA_FULL_ERROR="0")
-    cmd = [sys.executable, "-m", "sphsweep", "+scenario=dam", "viscosity=0.25,2.5", "scenario.n_particles=300",
-           "scenario.duration=6", "recording=false", "progress=false", "hydra/launcher=joblib",
+    # Cases long enough to be running when the signal comes (300 particles for 6 √(L/g) ended within
+    # the second below once the default step doubled, and the signal met the gather instead).
+    cmd = [sys.executable, "-m", "sphsweep", "+scenario=dam", "viscosity=0.25,2.5", "scenario.n_particles=1000",
+           "scenario.duration=30", "recording=false", "progress=false", "hydra/launcher=joblib",
            "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path}", "-m"]
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True)
