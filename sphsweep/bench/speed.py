@@ -40,32 +40,29 @@ from ..scenes import get_scene
 from .naive import naive_paper_step
 
 
-# Model overrides of every configuration (--set KEY=VALUE), e.g. the corrected operators' cost.
-OVERRIDES: dict = {}
-
-
-def build(model: str, n: int, mu: float, integrator: str | None = None):
+def build(model: str, n: int, mu: float, integrator: str | None = None, overrides: dict | None = None):
+    """The dam at n with `model`, its integrator and any other fields (overrides) replaced."""
     m = get_model(model)
     if integrator:
         m = m.with_(integrator=integrator)
-    if OVERRIDES and model == "wcsph":
-        m = m.with_(**OVERRIDES)
+    if overrides:
+        m = m.with_(**overrides)
     case = get_scene("dam").build(m, mu, n_particles=n)
     return case, Solver(case.particles, case.domain, case.params, case.emitters)
 
 
 def measure(model: str, n: int, mu: float, threads: int, steps: int, repeats: int,
-            warmup: int = 300, integrator: str | None = None) -> dict:
+            warmup: int = 300, integrator: str | None = None, overrides: dict | None = None) -> dict:
     """Best and median of `repeats` runs of `steps` steps from the same start (after a warm-up);
-    integrator None keeps the model's."""
+    integrator None keeps the model's; overrides: other model fields (--set)."""
     numba.set_num_threads(threads)
     t0 = time.perf_counter()
-    case, s = build(model, n, mu, integrator)
+    case, s = build(model, n, mu, integrator, overrides)
     s.advance_to(float("inf"), max_steps=2)
     compile_s = time.perf_counter() - t0
     walls, rates, nnb = [], [], []
     for _ in range(repeats):
-        case, s = build(model, n, mu, integrator)
+        case, s = build(model, n, mu, integrator, overrides)
         # Start from a moving state (the collapse begun), not the ordered lattice of t = 0.
         s.advance_to(float("inf"), max_steps=warmup)
         before, w0 = s.particle_steps, s.wall_s
@@ -76,7 +73,7 @@ def measure(model: str, n: int, mu: float, threads: int, steps: int, repeats: in
         fl = s.state.fluid
         nnb.append(float(s.state.nnb[fl].mean()))
     return dict(model=model, integrator=integrator or get_model(model).integrator, scene="dam",
-                overrides=dict(OVERRIDES) if model == "wcsph" else {},
+                overrides=dict(overrides or {}),
                 n_particles=int(case.info["n_fluid"]),
                 n_wall=int(case.info["n_wall"]), threads=threads, viscosity=mu, steps=steps,
                 repeats=repeats, wall_s=min(walls), wall_s_median=statistics.median(walls),
@@ -282,15 +279,16 @@ def main(argv=None):
     if not (args.sim_span >= 0 and args.sim_warm >= 0):
         raise SystemExit(f"sphsweep.bench.speed: error: --sim-span and --sim-warm: must be ≥ 0, got "
                          f"{args.sim_span}, {args.sim_warm}")
+    overrides = {}
     for item in args.set:
         key, sep, value = item.partition("=")
         if not sep or not key:
             raise SystemExit(f"sphsweep.bench.speed: error: --set={item!r} is not allowed; allowed: "
                              "KEY=VALUE with KEY a model field, e.g. operators=corrected")
-        OVERRIDES[key] = yaml.safe_load(value)
-    if OVERRIDES:
+        overrides[key] = yaml.safe_load(value)
+    if overrides:
         try:
-            get_model("wcsph").with_(**OVERRIDES)
+            get_model("wcsph").with_(**overrides)
         except (ValueError, TypeError) as e:
             raise SystemExit(f"sphsweep.bench.speed: error: --set: {e}")
     if args.baseline:
@@ -311,7 +309,7 @@ def main(argv=None):
             for mu in (0.25, 0.0) if n == max(args.sizes) else (0.25,):
                 for integrator in args.integrators:
                     lines.append(measure("wcsph", n, mu, threads, args.steps, args.repeats,
-                                         integrator=integrator))
+                                         integrator=integrator, overrides=overrides))
                     host["threading_layer"] = numba.threading_layer()
                     print(json.dumps({**lines[-1], **host}), flush=True)
     if args.naive_n:
