@@ -22,7 +22,7 @@ gravity: 9.81               # m s-2
 gas_k: 0.0                  # ideal-gas stiffness k (unused by tait)
 c0_factor: 10.0             # Tait sound speed c0 = c0_factor x the scene's expected speed
 gamma: 7.0                  # Tait exponent
-clamp_pressure: true        # no negative pressure
+clamp_pressure: false       # true: no negative pressure (off: models.py, why)
 wall_repulsion: 0.1         # wall contact force K / c0^2
 av_alpha: 0.02              # Monaghan artificial viscosity alpha
 delta: 0.1                  # delta-SPH density diffusion

@@ -5,7 +5,8 @@ tait (Monaghan 1994; Batchelor 1967):          p = (c0² ρ0 / γ) ((ρ/ρ0)^γ 
 
 Notes: for Tait take c0 ≈ 10 × the largest expected speed (dam break: 10 √(2 g H)); density then
 varies by about 1 %. An optional clamp p ≥ 0 removes the tension that makes particles clump at a
-free surface (tensile instability), at the price of no cohesion.
+free surface with Müller's kernels (tensile instability), at the price of no cohesion: a particle
+whose continuity density fell below ρ0 then keeps the deficit (wcsph runs without it; models.py).
 """
 
 import math

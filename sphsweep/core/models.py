@@ -51,7 +51,14 @@ class Model:
     gas_k: float = 0.0  # ideal gas p = k (ρ − ρ0)
     c0_factor: float = 10.0  # Tait c0 = c0_factor × the scene's largest expected speed
     gamma: float = 7.0
-    clamp_pressure: bool = True  # against tensile clumping at fronts and free surfaces
+    # No clamp p ≥ 0 (PySPH's TaitEOS has none either): with it, a particle whose continuity
+    # density fell below ρ0 (a falling jet stretched, a film spreading on the floor) felt no force to
+    # bring it back and carried the deficit into the pool; the Fig. 1 streams' bulk density error
+    # (99th percentile) reached 16–18 % at μ = 0.25 against 2.4–2.8 % without it, and the Martin &
+    # Moyce front came 1 point nearer the data (docs/accuracy.md, "The pressure clamp"). The
+    # tensile clumping it guards against did not show with Wendland's kernel (Fig. 1 snapshots,
+    # the stability map, the long runs at rest).
+    clamp_pressure: bool = False
     # K / c0² of the wall contact force (terms/wall_contact.py). 0.05 let a splash of the Fig. 1 multi_stream
     # (500 particles, μ = 0.25, Wendland kernel, whose gradient vanishes at r → 0) through the
     # right wall at t = 0.87 s; 0.1 holds it (measured). It acts only closer than dx to a wall

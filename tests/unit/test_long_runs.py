@@ -1,7 +1,7 @@
 """Long runs (slow): the wcsph dam break settles to rest and stays there for more than 10 collapse
 times without its kinetic energy creeping up; the streams keep pooling and no particle escapes.
 
-About 15 s each on one core (300 particles, 45 √(L/g)).
+About 17 s each on one core (300 particles, 50 √(L/g)).
 """
 
 import math
@@ -68,18 +68,21 @@ def no_creep(r: dict, start: float) -> None:
 
 
 def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
-    r = long_run("dam", 45.0)
+    r = long_run("dam", 50.0)
     assert r["status"] == "completed", r["reason"]
     # Collapse time: the surge front reaches the far wall (95 % of the tank), ≈ 1.1 √(L/g).
     reached = np.flatnonzero(r["front"] >= 0.95 * r["case"].info["tank_width"])
     t_c = r["t"][reached[0]]
     assert 0.5 < t_c < 2.0, t_c
-    # Sloshing dies away in ~20 √(L/g) (μ = 0.25 Pa·s); after that it stays at rest for the rest
-    # of the run, which is more than 10 collapse times (measured: settled at 20, t_c = 1.1).
+    # Sloshing dies away in ~25 √(L/g) (μ = 0.25 Pa·s); after that it stays at rest for the rest
+    # of the run, which is more than 10 collapse times (measured: settled at 24.3, t_c = 1.1; at
+    # 20 with the pressure clamp p ≥ 0, whose lost tension damped the sloshing: the physical
+    # viscous decay of the first sloshing mode takes ~600 √(L/g) at this μ, so the numerical
+    # dissipation sets this time, and less of it is no fault).
     t_rest = settled(r)
     assert r["t"][-1] - t_rest >= 10 * t_c, (t_rest, t_c)
     no_creep(r, t_rest)
-    # The last third is far below the rest threshold (measured: 6e-5 of the peak).
+    # The last third is far below the rest threshold (measured: 5e-5 of the peak).
     last = r["t"] >= 2 / 3 * r["t"][-1]
     assert r["ke"][last].max() < 0.2 * REST * r["ke"].max()
     # Nothing leaks: every particle is still in play and none has crossed the first row of wall
@@ -90,7 +93,7 @@ def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
 
 @pytest.mark.parametrize("scene", ["single_stream", "multi_stream"])
 def test_streams_keep_pooling_and_nothing_escapes(scene):
-    r = long_run(scene, 45.0)
+    r = long_run(scene, 50.0)
     assert r["status"] == "completed", r["reason"]
     n = r["n"]
     # Pooling: the active count never drops and every particle is poured (in ~4 √(L/g); the
@@ -102,8 +105,8 @@ def test_streams_keep_pooling_and_nothing_escapes(scene):
     # The splash stays inside the tank: at most a fraction of a spacing into the wall layer
     # (measured: 0.03–0.18 dx at the impacts).
     assert r["excursion"].max() < 0.5, r["excursion"].max()
-    # The pool comes to rest (measured: by 20–27 √(L/g)) and stays there, for the last 10 √(L/g)
-    # at least, with no creep.
+    # The pool comes to rest (measured: by 25.8 and 35.7 √(L/g); 20–27 with the pressure clamp)
+    # and stays there, for the last 10 √(L/g) at least, with no creep.
     t_rest = settled(r)
     assert r["t"][-1] - t_rest >= 10.0, t_rest
     no_creep(r, t_rest)

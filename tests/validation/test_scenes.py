@@ -33,7 +33,8 @@ def run(scene, model="wcsph", mu=None, model_changes=None, **kw):
 
     res = s.run(case.end_time, [obs], every=case.output_every)
     assert res.status == "completed", res.reason
-    return case, recs, case.summarize(np.array(times), recs, case)
+    summary = case.summarize(np.array(times), recs, case) if case.summarize else {}
+    return case, recs, summary
 
 
 # ---------------------------------------------------------------- fast versions (default run)
@@ -76,32 +77,47 @@ def test_taylor_green_early_decay():
 
 
 def test_martin_moyce_small():
-    # 288 particles to T = 3.2: the front runs ahead of the data by 10.9 % on average and 13.4 % at
-    # most over the 4 data points with T ≤ 3 (measured at 80c435c; 14–16 % at 1,250 and 5,000),
+    # 288 particles to T = 3.2: the front runs ahead of the data by 10.0 % on average and 12.0 % at
+    # most over the 4 data points with T ≤ 3 (measured without the pressure clamp; 10.9 % and 13.4 %
+    # with it, at 80c435c; 13–14 % at 1,250 and 5,000),
     # below Ritter's shallow-water bound 1 + 2T. The run is deterministic (the same cached machine
-    # code, the same result on 1 or 2 threads), so the margin is not for noise: 12.5 % and 15 %
+    # code, the same result on 1 or 2 threads), so the margin is not for noise: 11.5 % and 13.5 %
     # hold the measured level and fail a change that moves the front by more than ~1.5 % of its
     # position (0.06 a at T = 3) further from the data. Times are T = t √(2g/a) with the
     # model's own g, so this test cannot see g itself (tests/unit/test_si_references.py does).
     case, recs, s = run("martin_moyce", n_particles=312, duration=3.2)
     assert s["front_error_points"] >= 4
-    assert s["front_error_mean"] < 0.125
-    assert s["front_error_max"] < 0.15
+    assert s["front_error_mean"] < 0.115
+    assert s["front_error_max"] < 0.135
     T = np.array([r["t_nondim"] for r in recs])
     z = np.array([r["front_z_over_a"] for r in recs])
     late = T > 0.5
     assert np.all(z[late] < 1 + 2 * T[late])
 
 
+def test_fig1_stream_bulk_density():
+    # The Fig. 1 case with the largest bulk density error: single_stream, 500 particles, μ = 0.25
+    # Pa·s, to 8 √(L/g). The 99th percentile of |ρ − ρ0|/ρ0 over the bulk reaches 2.76 % at most
+    # over the outputs (median 0.38 %), every particle's error 3.2 % at most (measured, `make
+    # fig1`); with the pressure clamp p ≥ 0 (wcsph's earlier default) they were 32 % and 53 %: a
+    # particle whose continuity density fell in the falling jet kept the deficit in the pool. The
+    # bounds are issue 15's target (3 %) and 5 %; both fail the clamp by an order of magnitude.
+    case, recs, s = run("single_stream", mu=0.25)
+    p99 = np.array([r["density_error_bulk_p99"] for r in recs])
+    assert np.nanmax(p99) < 0.03
+    assert max(r["density_error_max"] for r in recs) < 0.05
+
+
 # ---------------------------------------------------------------- ladder resolutions (slow)
 
 @pytest.mark.validation
 def test_martin_moyce_5000():
-    # 5,000 particles: measured 15.5 % mean (max 19 %) over T ≤ 3, the front ahead of the data
-    # (no gate-release lag modelled). 20 % holds that level.
+    # 5,000 particles: measured 13.9 % mean (max 17.4 %) over T ≤ 3, the front ahead of the data
+    # (no gate-release lag modelled; 15.5 % and 19 % with the pressure clamp). 15.5 % and 19 % hold
+    # the new level within ~1.5 points.
     case, recs, s = run("martin_moyce", n_particles=5000)
-    assert s["front_error_mean"] < 0.2
-    assert s["front_error_max"] < 0.25
+    assert s["front_error_mean"] < 0.155
+    assert s["front_error_max"] < 0.19
 
 
 @pytest.mark.validation
