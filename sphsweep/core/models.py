@@ -78,12 +78,14 @@ class Model:
     velocity_damp: float = 1.0
     dt: float = 0.0  # fixed step (s); with timestep=adaptive only the first guess
     # PySPH's 0.25, 0.125, 0.25 are per smoothing length, which is half our support radius h:
-    # cfl 0.125 is PySPH's. wcsph takes twice that (issue 16, docs/stability.md "The default
-    # step"): `verlet` is neutral to 7.3 × it in the linear analysis, no accuracy-ladder error grew
-    # by more than 2.2 % from its value at 0.125 up to 0.5 (docs/accuracy.md), and the stability
-    # map is stable on every cell at safety ≤ 1 of it. leapfrog and symplectic_euler need 0.125
-    # (their edge is 1.01 × it; conf/solver/wcsph_leapfrog.yaml sets it, app/config.py warns).
-    cfl: float = 0.25
+    # cfl 0.125 is PySPH's. wcsph takes three times that (issue 16, docs/stability.md "The default
+    # step"): `verlet` is neutral to 7.3 × it in the linear analysis (5.5 × with δ-SPH), no
+    # accuracy-ladder error grew by more than 2.2 % from its value at 0.125 up to 0.5, and without
+    # the pressure clamp the stability map is stable on every cell at 0.375 (54 of 54) and on 53
+    # of 54 at 0.5 (with the clamp 0.5 failed 14, which kept the default at 0.25 until f3c230c).
+    # leapfrog and symplectic_euler need 0.125 (their edge is 1.01 × it;
+    # conf/solver/wcsph_leapfrog.yaml sets it, app/config.py warns).
+    cfl: float = 0.375
     visc_number: float = 0.03125
     force_number: float = 0.177
     safety: float = 1.0

@@ -10,7 +10,7 @@ radius, which is twice the smoothing length PySPH's numbers refer to: cfl = 0.12
 visc_number = 0.03125, force_number = 0.177. With `leapfrog` the wcsph column at rest (the one of
 tests/unit/test_solver.py, 3 √(L/g)) rings up to 6 × its settling noise at cfl = 0.25 and blows up
 within 76 steps at 0.5; with `verlet` (wcsph's default) it stays at rest at 0.125, 0.25 and 0.5
-alike (peak speed 0.029 of √(2gH) in each; measured). wcsph (`verlet`) takes cfl = 0.25, twice
+alike (peak speed 0.029 of √(2gH) in each; measured). wcsph (`verlet`) takes cfl = 0.375, three times
 PySPH's, from its stability map and accuracy ladders (models.Model.cfl); the paper model and the
 leapfrog / symplectic_euler variants keep 0.125.
 

@@ -127,7 +127,8 @@ def test_energy_helper_is_the_eos_integral(model):
     rho = prm.rho0 * np.array([0.97, 1.0, 1.003, 1.03])
     if model == "wcsph":
         b = prm.rho0 * prm.c0**2 / prm.gamma
-        pressure = lambda g: np.maximum(b * ((g / prm.rho0) ** prm.gamma - 1), 0.0)  # noqa: E731
+        floor = 0.0 if prm.clamp_pressure else -np.inf  # wcsph runs unclamped (models.py)
+        pressure = lambda g: np.maximum(b * ((g / prm.rho0) ** prm.gamma - 1), floor)  # noqa: E731
     else:
         pressure = lambda g: prm.k_gas * (g - prm.rho0)  # noqa: E731
     direct = [np.trapezoid(pressure(g) / g**2, g) for g in (np.linspace(prm.rho0, r, 20001) for r in rho)]

@@ -76,9 +76,10 @@ def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
     assert 0.5 < t_c < 2.0, t_c
     # Sloshing dies away in ~25 √(L/g) (μ = 0.25 Pa·s); after that it stays at rest for the rest
     # of the run, which is more than 10 collapse times (measured: settled at 24.3, t_c = 1.1; at
-    # 20 with the pressure clamp p ≥ 0, whose lost tension damped the sloshing: the physical
-    # viscous decay of the first sloshing mode takes ~600 √(L/g) at this μ, so the numerical
-    # dissipation sets this time, and less of it is no fault).
+    # 20 with the pressure clamp p ≥ 0, whose lost tension damped the sloshing; the physical
+    # decay, the floor's boundary layer included, is ~4 × slower than the fitted one
+    # (docs/stability.md, "Long runs"), so numerical dissipation sets this time, and less of it
+    # is no fault).
     t_rest = settled(r)
     assert r["t"][-1] - t_rest >= 10 * t_c, (t_rest, t_c)
     no_creep(r, t_rest)
