@@ -40,9 +40,10 @@ validate: $(STAMP)
 accuracy: $(STAMP)
 	$(PY) -m sphsweep.bench.accuracy --out outputs/accuracy
 
-## fig1: the report's Fig. 1 sweep (3 scenes x 2 viscosities) on the embedded defaults
+## fig1: the report's Fig. 1 sweep (3 scenes x 2 viscosities) on the embedded defaults, one case
+## per core at a time (Hydra's joblib launcher; the same results as one after another)
 fig1: $(STAMP)
-	$(PY) -m sphsweep +experiment=fig1 hydra.sweep.dir=$(OUT)
+	$(PY) -m sphsweep +experiment=fig1 hydra/launcher=joblib hydra.sweep.dir=$(OUT)
 
 ## stress: stability maps (docs/stability.md), both models (3 scenes x time step x stiffness x viscosity x resolution), 2 cases at a time
 stress: $(STAMP)

@@ -1,6 +1,7 @@
 # @package _global_
-# wcsph with twice the adaptive time step (CFL number 0.5, four times PySPH's): the next step up
-# from the default on the work-precision front (docs/work-precision.md).
+# wcsph with twice the adaptive time step (CFL number 0.75, six times PySPH's): past the edge the
+# stability map finds (docs/stability.md), the next step up on the work-precision front
+# (docs/work-precision.md).
 defaults:
   - override /model: wcsph
 model:

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..core.models import get_model
 from ..io.dataset import find_cases
 from .accuracy import TARGETS
 
@@ -131,13 +132,17 @@ def to_dataset(rows, scaling, naive, command: str) -> xr.Dataset:
     return ds
 
 
-# The wcsph defaults and the variants of the sweep that change one of them (conf/solver/).
-DEFAULT_AXES = (
-    ("step: safety 1 (CFL number 0.25)", ("wcsph_safety05", "wcsph_safety2")),
-    ("integrator: verlet", ("wcsph_leapfrog", "wcsph_symplectic")),
-    ("h/dx: 2.5", ("wcsph_h3",)),
-    ("shifting: off, standard operators", ("wcsph_shifting", "wcsph_corrected")),
-)
+def default_axes() -> tuple:
+    """The wcsph defaults (labelled with the preset's own values, core/models.py) and the variants
+    of the sweep that change one of them (conf/solver/)."""
+    m = get_model("wcsph")
+    shifting = "off" if m.shifting == 0 else f"A = {m.shifting:g}"
+    return (
+        (f"step: safety {m.safety:g} (CFL number {m.cfl:g})", ("wcsph_safety05", "wcsph_safety2")),
+        (f"integrator: {m.integrator}", ("wcsph_leapfrog", "wcsph_symplectic")),
+        (f"h/dx: {m.h_over_dx:g}", ("wcsph_h3",)),
+        (f"shifting: {shifting}, {m.operators} operators", ("wcsph_shifting", "wcsph_corrected")),
+    )
 
 
 def defaults_table(ds) -> str:
@@ -157,7 +162,7 @@ def defaults_table(ds) -> str:
                                                           c["error"].sel(solver=sv).values, ok.values)
                 if o and math.isfinite(float(e))]
 
-    for axis, variants in DEFAULT_AXES:
+    for axis, variants in default_axes():
         for sv in variants:
             if sv not in ds["solver"].values:
                 continue

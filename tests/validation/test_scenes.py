@@ -96,12 +96,13 @@ def test_martin_moyce_small():
 
 
 def test_fig1_stream_bulk_density():
-    # The Fig. 1 case with the largest bulk density error: single_stream, 500 particles, μ = 0.25
-    # Pa·s, to 8 √(L/g). The 99th percentile of |ρ − ρ0|/ρ0 over the bulk reaches 2.76 % at most
-    # over the outputs (median 0.38 %), every particle's error 3.2 % at most (measured, `make
-    # fig1`); with the pressure clamp p ≥ 0 (wcsph's earlier default) they were 32 % and 53 %: a
-    # particle whose continuity density fell in the falling jet kept the deficit in the pool. The
-    # bounds are issue 15's target (3 %) and 5 %; both fail the clamp by an order of magnitude.
+    # A Fig. 1 case: single_stream, 500 particles, μ = 0.25 Pa·s, to 8 √(L/g). The 99th
+    # percentile of |ρ − ρ0|/ρ0 over the bulk reaches 2.13 % at most over the outputs (median
+    # 0.33 %), every particle's error 4.4 % at most (measured at CFL 0.375, `make fig1`; 2.76 % and
+    # 3.2 % at 0.25); with the pressure clamp p ≥ 0 (wcsph's default before f3c230c) they were
+    # 32 % and 53 %: a particle whose continuity density fell in the falling jet kept the deficit
+    # in the pool. The bounds are issue 15's target (3 %) and 5 %; both fail the clamp by an order
+    # of magnitude. (multi_stream at μ = 2.5 peaks at 3.3 % at CFL 0.375: docs/accuracy.md.)
     case, recs, s = run("single_stream", mu=0.25)
     p99 = np.array([r["density_error_bulk_p99"] for r in recs])
     assert np.nanmax(p99) < 0.03
