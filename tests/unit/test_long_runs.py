@@ -106,7 +106,7 @@ def test_streams_keep_pooling_and_nothing_escapes(scene):
     # The splash stays inside the tank: at most a fraction of a spacing into the wall layer
     # (measured: 0.03–0.18 dx at the impacts).
     assert r["excursion"].max() < 0.5, r["excursion"].max()
-    # The pool comes to rest (measured: by 25.8 and 35.7 √(L/g); 20–27 with the pressure clamp)
+    # The pool comes to rest (measured: by 25.5 and 35.4 √(L/g); 20–27 with the pressure clamp)
     # and stays there, for the last 10 √(L/g) at least, with no creep.
     t_rest = settled(r)
     assert r["t"][-1] - t_rest >= 10.0, t_rest
