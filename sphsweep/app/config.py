@@ -108,9 +108,9 @@ class ModelConfig(_ModelFields):
             # A warning, not a refusal: the stability map runs such cases on purpose.
             logging.getLogger("sphsweep").warning(
                 "model.cfl=%g × model.safety=%g with model.integrator=%s is past its linear "
-                "stability edge, CFL %g (docs/stability.md; wcsph's 0.25 is verlet's): "
+                "stability edge, CFL %g (docs/stability.md; wcsph's %g is verlet's): "
                 "+solver=wcsph_%s sets model.cfl=0.125", self.cfl, self.safety, self.integrator,
-                edge, "leapfrog" if self.integrator == "leapfrog" else "symplectic")
+                edge, MODELS["wcsph"].cfl, "leapfrog" if self.integrator == "leapfrog" else "symplectic")
 
     def build(self) -> Model:
         """The core `Model` these values describe (the preset's notes kept)."""

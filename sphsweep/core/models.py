@@ -54,7 +54,7 @@ class Model:
     # No clamp p ≥ 0 (PySPH's TaitEOS has none either): with it, a particle whose continuity
     # density fell below ρ0 (a falling jet stretched, a film spreading on the floor) felt no force to
     # bring it back and carried the deficit into the pool; the Fig. 1 streams' bulk density error
-    # (99th percentile) reached 16–18 % at μ = 0.25 against 2.4–2.8 % without it, and the Martin &
+    # (99th percentile) peaked at 26–32 % at μ = 0.25 against 2.4–2.8 % without it (make fig1), and the Martin &
     # Moyce front came 1 point nearer the data (docs/accuracy.md, "The pressure clamp"). The
     # tensile clumping it guards against did not show with Wendland's kernel (Fig. 1 snapshots,
     # the stability map, the long runs at rest).

@@ -26,7 +26,7 @@ def test_a_lone_particle_falls_freely_and_lands_at_sqrt_2H_over_g():
     # particles): no neighbour within h, so pressure, viscosity, δ-SPH and the wall terms are all
     # zero and it falls under gravity alone: y = H − ½ g t², landing at t = √(2H/g) = 0.4515 s at
     # −√(2gH) = −4.429 m/s. Störmer–Verlet integrates a constant acceleration exactly, so the only
-    # error is round-off over the ~1,700 steps (measured 4e-16 m, 1e-14 m/s): 1e-9 m and 1e-8 m/s
+    # error is round-off over the ~1,100 steps (measured 4e-16 m, 1e-14 m/s): 1e-9 m and 1e-8 m/s
     # are far above that and far below the 8 cm (and 0.2 m/s) a g of 9.0 would make at landing.
     # The box's floor is 1 mm below y = 0: a particle that lands on the wall line itself is caught
     # by the backstop when round-off puts it 1e-16 m below it (boundary.wall_backstop).
