@@ -67,8 +67,11 @@ class Model:
     av_alpha: float = 0.02  # Monaghan 1992 artificial viscosity, against impact splashes
     delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
     # Particle shifting's A in D = A ĥ |v|max dt (2 is δ+-SPH's, Sun et al. 2017; terms/shifting.py).
-    # Off until the accuracy ladders show where it pays (issue 15).
-    shifting: float = 0.0
+    # On, since the ladders (docs/accuracy.md, "Particle shifting on by default") improve with it on
+    # every scene but Poiseuille (+1.6 % at 40 across): hydrostatic 1.19 → 0.61 % at 20 × 20,
+    # Taylor–Green's decay-rate error 2.54 → 1.24 at 50 × 50, the manufactured flows 0.21 → 0.14,
+    # the stability map still 108 of 108 at safety ≤ 1, for 11–18 % more time per particle-step.
+    shifting: float = 2.0
     # standard | corrected: the bulk's pressure gradient and Laplacian (terms/correction.py).
     operators: str = "standard"
     no_slip: bool = True
