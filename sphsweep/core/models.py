@@ -136,6 +136,7 @@ MODELS: dict[str, Model] = {
         av_alpha=0.0,
         wall_repulsion=0.0,
         delta=0.0,
+        shifting=0.0,  # the report moves particles only by their velocity
         wall_damp=0.09,  # Table 1
         floor_damp=0.05,  # Table 1
         v_max=2.0,  # Table 1

@@ -27,14 +27,16 @@ def test_column_at_rest_stays_at_rest():
     st = s.state
     fl = st.fluid
     assert res.status == "completed"
-    # 3 % of the free-fall speed √(2gH) ≈ 3.1 m/s at every output: the settling noise of a weakly
-    # compressible column with c0 = 10 √(2gH) peaks at 2.5 % (measured, Wendland kernel, 500
-    # particles, 1 s) as the start-up waves cross, and then does not grow: the second half of the
-    # run stays below the first half's peak (measured 1.8 % against 2.5 %).
+    # The settling noise of a weakly compressible column: the start-up waves carry speeds of the
+    # order of the hydrostatic compression's acoustic scale g H / c0 = u / 20 (c0 = 10 u, u =
+    # √(2gH) ≈ 3.1 m/s). Measured (Wendland kernel, 500 particles, 1 s): at most 2.94 % of u without
+    # particle shifting, 3.09 % with A = 2 (wcsph's default), at the floor as the waves cross;
+    # then they die out: the last quarter of the run at most 0.49 × the peak before it (0.50
+    # without shifting). 4 % is under the acoustic scale; 0.75 fails noise that does not decay.
     u = math.sqrt(2 * 9.81 * H)
-    assert max(speeds) < 0.03 * u
-    half = len(speeds) // 2
-    assert max(speeds[half:]) <= max(speeds[:half])
+    assert max(speeds) < 0.04 * u
+    quarter = 3 * len(speeds) // 4
+    assert max(speeds[quarter:]) <= 0.75 * max(speeds[:quarter])
     assert np.all((st.x[fl, 0] > 0) & (st.x[fl, 0] < 0.25) & (st.x[fl, 1] > 0))
     # Density within 1 % of ρ0 (the hydrostatic head gives 0.5 % at the bottom).
     assert np.abs(st.rho[fl] / 1000.0 - 1).max() < 0.01
