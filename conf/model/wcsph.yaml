@@ -27,7 +27,7 @@ wall_repulsion: 0.1         # wall contact force K / c0^2
 av_alpha: 0.02              # Monaghan artificial viscosity alpha
 delta: 0.1                  # delta-SPH density diffusion
 shifting: 2.0               # particle shifting A (delta+-SPH's 2; 0 = off; terms/shifting.py)
-operators: standard         # standard | corrected (bulk pressure gradient and Laplacian; terms/correction.py)
+operators: standard         # standard | corrected (bulk pressure gradient, divergence, Laplacian) | laplacian (the Laplacian alone); terms/correction.py
 no_slip: true               # wall particles carry the mirrored velocity
 wall_damp: 0.0              # clamp_damp only
 floor_damp: 0.0             # clamp_damp only

@@ -10,8 +10,9 @@ EOS = {"ideal_gas": 0, "tait": 1}
 # The kernels' shapes (kernels.py): Müller's poly6/spiky, or Wendland's C2 for W and ∇W alike.
 KERNEL_SHAPES = {"muller": 0, "wendland": 1}
 PRESSURE_FORMS = {"muller": 0, "momentum": 1}
-# standard: the pressure form and Morris's sum as they are; corrected: terms/correction.py in the bulk.
-OPERATORS = {"standard": 0, "corrected": 1}
+# standard: the pressure form and Morris's sum as they are; corrected: terms/correction.py in the
+# bulk (pressure gradient, divergence, Laplacian); laplacian: its viscous Laplacian alone.
+OPERATORS = {"standard": 0, "corrected": 1, "laplacian": 2}
 VISCOSITY_FORMS = {"none": 0, "muller": 1, "morris": 2}
 DENSITY_FORMS = {"summation": 0, "continuity": 1}
 INTEGRATORS = {"paper": 0, "symplectic_euler": 1, "leapfrog": 2, "verlet": 3}

@@ -23,7 +23,7 @@ import numpy as np
 from .jit import jit, pjit
 from .kernels import kernel_gradient, kernel_weight, weight_shape
 from .neighbours import cell_coords, separation, stencil_range
-from .params import KERNEL_SHAPES
+from .params import KERNEL_SHAPES, OPERATORS
 from .state import FLUID
 from .terms import (artificial_viscosity, continuity, correction, density_diffusion, pressure, shifting,
                     viscosity, wall_contact)
@@ -32,6 +32,8 @@ WENDLAND = KERNEL_SHAPES["wendland"]
 # viscosity codes (params.VISCOSITY_FORMS): 0 none, 1 muller, 2 morris
 VISC_MULLER = 1
 VISC_MORRIS = 2
+CORRECTED_ALL = OPERATORS["corrected"]
+CORRECTED_LAPLACIAN = OPERATORS["laplacian"]
 
 _momentum = pressure.momentum
 _muller_pressure = pressure.muller
@@ -62,8 +64,10 @@ class PairSwitches(NamedTuple):
     periodic: bool  # any periodic axis: minimum-image separations
     wendland: bool  # kernel shape: Wendland C2, else Müller's spiky
     shifting: bool  # ∇C and the free-surface test of particle shifting (with accelerations only)
-    # The bulk's corrected pressure gradient and Laplacian (terms/correction.py; accelerations only)
-    corrected: bool = False
+    # The bulk's corrected operators (terms/correction.py): 0 none, 1 the pressure gradient, the
+    # continuity's divergence and the Laplacian (CORRECTED_ALL), 2 the viscous Laplacian alone
+    # (CORRECTED_LAPLACIAN); the rate pass takes 1 or 0.
+    corrected: int = 0
 
 
 @pjit
@@ -128,9 +132,12 @@ def pair_pass(sw: PairSwitches):
     (h − r)³ gradient is under 10⁻⁴ of its peak.
     """
     accel, momentum, visc, av, rep, cont, diffusion, periodic, wendland, shift, corrected = sw
+    morris = visc == VISC_MORRIS
+    # The pressure gradient and the divergence corrected (else only Morris's Laplacian).
+    grad_corr = corrected == CORRECTED_ALL
+    corrected = grad_corr or (corrected == CORRECTED_LAPLACIAN and morris and accel)
     # The Shepard sum marks the free surface for shifting and for the corrected operators.
     shepard = shift or corrected
-    morris = visc == VISC_MORRIS
     pad = not periodic
     # A closed x axis has one range per stencil row; a loop over two would keep LLVM from
     # vectorising the inner loop.
@@ -301,7 +308,7 @@ def pair_pass(sw: PairSwitches):
                             mxx += mxx_
                             mxy += mxy_
                             myy += myy_
-                            if cont:
+                            if cont and grad_corr:
                                 # Σ V_j (v_j − v_i) ⊗ ∇W_ij with the walls at rest, for ∇·v
                                 cgx = vos_[kk] * gw * dx
                                 cgy = vos_[kk] * gw * dy
@@ -315,7 +322,7 @@ def pair_pass(sw: PairSwitches):
                                 fp = _momentum(mj, pi_rho2, prs_[kk])
                             else:
                                 fp = _muller_pressure(mj, pi_, pps_[kk], irhoi, irs_[kk])
-                            if corrected:
+                            if grad_corr:
                                 pmx += fp * (gw * dx)
                                 pmy += fp * (gw * dy)
                                 fp = 0.0
@@ -384,13 +391,14 @@ def pair_pass(sw: PairSwitches):
                     # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
                     txx, txy = ixx * txx + ixy * txy, ixy * txx + iyy * txy
                     tyx, tyy = ixx * tyx + ixy * tyy, ixy * tyx + iyy * tyy
-                if ok and cont:
+                if ok and cont and grad_corr:
                     div = -(cxx * ixx + cxy * ixy + cyx * ixy + cyy * iyy)
             if accel:
                 if corrected:
                     if ok:
-                        ax -= irhoi * (ixx * dpx + ixy * dpy)
-                        ay -= irhoi * (ixy * dpx + iyy * dpy)
+                        if grad_corr:
+                            ax -= irhoi * (ixx * dpx + ixy * dpy)
+                            ay -= irhoi * (ixy * dpx + iyy * dpy)
                         # Morris's sum less its first-order term (x_ij·∇v_i), renormalised by
                         # its own value for |x|²/2 (whose Laplacian is 2): −Σ f_ij r² ρ_i/(2μ),
                         # so that its 0.01 ĥ² regularisation is compensated too.
@@ -398,6 +406,7 @@ def pair_pass(sw: PairSwitches):
                         ax += lap * (vsx - fvx * txx - fvy * txy)
                         ay += lap * (vsy - fvx * tyx - fvy * tyy)
                     else:
+                        # (pmx, pmy: 0 when only the Laplacian is corrected)
                         ax += pmx + vsx
                         ay += pmy + vsy
                 a[i, 0] = ax + gx

@@ -27,7 +27,8 @@ from .boundary import wall_pressure
 from .eos import density, pressure, update_pressure
 from .jit import jit, pjit
 from .neighbours import build_grid, build_wet_grid
-from .params import BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS
+from .params import (BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS,
+                     VISCOSITY_FORMS)
 from .passes import PairSwitches, density_summation, pair_pass
 from .state import FLUID
 from .terms.forcing import fields as mms_fields
@@ -56,6 +57,10 @@ def switches(prm) -> Switches:
     diffusion = continuity and prm.delta > 0.0
     periodic = bool(prm.periodic_x or prm.periodic_y)
     wendland = prm.kernel_shape == KERNEL_SHAPES["wendland"]
+    viscosity = int(prm.viscosity_form) if prm.mu > 0.0 else 0
+    corrected = int(prm.operators)
+    if corrected == OPERATORS["laplacian"] and viscosity != VISCOSITY_FORMS["morris"]:
+        corrected = 0  # the corrected Laplacian alone: nothing to correct without Morris's sum
     return Switches(
         integrator=integrator,
         summation=not continuity,
@@ -64,7 +69,7 @@ def switches(prm) -> Switches:
         forces=PairSwitches(
             accelerations=True,
             momentum=prm.pressure_form == PRESSURE_FORMS["momentum"],
-            viscosity=int(prm.viscosity_form) if prm.mu > 0.0 else 0,
+            viscosity=viscosity,
             av=prm.av_alpha > 0.0,
             rep=prm.wall_repulsion > 0.0,
             continuity=continuity and not split,
@@ -72,13 +77,13 @@ def switches(prm) -> Switches:
             periodic=periodic,
             wendland=wendland,
             shifting=prm.shifting > 0.0,
-            corrected=prm.operators == OPERATORS["corrected"],
+            corrected=corrected,
         ),
         # Only what the rate pass computes is on, so that runs that differ in other terms share it.
         rate=PairSwitches(accelerations=False, momentum=False, viscosity=0, av=False, rep=False,
                           continuity=True, diffusion=diffusion and split, periodic=periodic,
                           wendland=wendland, shifting=False,
-                          corrected=prm.operators == OPERATORS["corrected"]),
+                          corrected=int(prm.operators == OPERATORS["corrected"])),
         forcing=int(prm.forcing),
     )
 

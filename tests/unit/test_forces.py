@@ -95,7 +95,9 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     np.add.at(grad_v, i, shifting.velocity_gradient_np(m_j, rho_j, -v_ghost, grad))
     div = np.zeros(st.n)
     np.add.at(div, i, continuity.divergence_np(m_j, rho_j, v_rest, grad))
-    if sw.corrected:
+    # corrected 1: every operator; 2: Morris's Laplacian alone (nothing without Morris's sum).
+    corrected = sw.corrected == 1 or (sw.corrected == 2 and sw.viscosity == 2)
+    if corrected:
         mom = np.zeros((st.n, 2, 2))
         np.add.at(mom, i, correction.moment_np(m_j, rho_j, xij, grad))
         dp = np.zeros((st.n, 2))
@@ -104,7 +106,8 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         ok = (kernel_sum >= correction.BULK) & (np.linalg.det(mom) > 1e-3 * 0.25 * tr**2) & (tr > 0)
         inv_m = np.linalg.inv(np.where(ok[:, None, None], mom, np.eye(2)))
         grad_v = np.where(ok[:, None, None], np.einsum("nac,ncb->nab", grad_v, inv_m), grad_v)
-        pres = np.where(ok[:, None], -np.einsum("nab,nb->na", inv_m, dp) / st.rho[:, None], pres)
+        if sw.corrected == 1:
+            pres = np.where(ok[:, None], -np.einsum("nab,nb->na", inv_m, dp) / st.rho[:, None], pres)
         if sw.viscosity == 2:
             norm = np.where(fr2 < 0, -4 * prm.mu / st.rho / np.where(fr2 < 0, fr2, -1.0), 1.0)
             consistent = (visc - np.einsum("nab,nb->na", grad_v, fvx)) * norm[:, None]
@@ -112,7 +115,8 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         # ∇·v = tr(T M⁻¹) with the walls at rest; the pass's sum is −∇·v.
         t_rest = np.zeros((st.n, 2, 2))
         np.add.at(t_rest, i, shifting.velocity_gradient_np(m_j, rho_j, -v_rest, grad))
-        div = np.where(ok, -np.einsum("nab,nba->n", t_rest, inv_m), div)
+        if sw.corrected == 1:
+            div = np.where(ok, -np.einsum("nab,nba->n", t_rest, inv_m), div)
     a = pres + visc
     np.add.at(a, i, acc)
     a[st.fluid] += g
@@ -157,8 +161,13 @@ SWITCHES = [
     PairSwitches(True, True, 2, True, True, True, False, False, False, False),
     PairSwitches(True, False, 1, False, False, False, False, False, False, False),
     # The corrected operators, with and without shifting (its ∇v then corrected too).
-    PairSwitches(True, True, 2, True, True, True, True, False, True, True, True),
-    PairSwitches(True, True, 2, False, False, True, False, False, True, False, True),
+    PairSwitches(True, True, 2, True, True, True, True, False, True, True, 1),
+    PairSwitches(True, True, 2, False, False, True, False, False, True, False, 1),
+    # The corrected Laplacian alone, with shifting, with the continuity rate, and (no Morris
+    # sum) as nothing.
+    PairSwitches(True, True, 2, True, True, False, False, False, True, True, 2),
+    PairSwitches(True, True, 2, True, True, True, True, False, True, False, 2),
+    PairSwitches(True, True, 1, True, True, True, True, False, False, True, 2),
 ]
 
 
