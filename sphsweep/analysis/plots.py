@@ -171,19 +171,22 @@ def _ran(sweep, scene: str) -> list[tuple[dict, object]]:
     return [(sel, case) for sel, case in _cases(sweep.sel(scenario=[scene]))]
 
 
-def _one_legend(fig, axes, fontsize=9) -> None:
-    """One legend below the panels when every panel draws the same cases, else one a panel."""
+def _one_legend(fig, axes, fontsize=9) -> int:
+    """One legend below the panels when every panel draws the same cases, else one a panel.
+    Returns the rows of the legend below (0: none there)."""
     labels = [tuple(ax.get_legend_handles_labels()[1]) for ax in axes]
     if labels and len(set(labels)) == 1 and labels[0]:
         h, lb = axes[0].get_legend_handles_labels()
         # As many columns as the figure's width holds (a wider legend is cut off at its edges).
         per = max(len(t) for t in lb) * fontsize * 0.55 / 72 + 0.6  # in per entry, about
         ncols = max(1, min(len(lb), 4, int(fig.get_figwidth() / per)))
-        fig.legend(h, lb, loc="outside lower center", ncols=ncols, fontsize=fontsize, frameon=False)
-        return
+        fig.legend(h, lb, loc="lower center", bbox_to_anchor=(0.5, 0.0), ncols=ncols,
+                   fontsize=fontsize, frameon=False)
+        return -(-len(lb) // ncols)
     for ax in axes:
         if ax.get_legend_handles_labels()[1]:
             ax.legend(fontsize=fontsize - 1)
+    return 0
 
 
 def _snapshot_indices(case, n: int) -> np.ndarray:
@@ -268,15 +271,24 @@ def _snapshot_grid(sub, rows: list[str], path: Path, combo: dict, sweep, full: b
     # wider panels).
     panel_w = max(1.45, 3.4 / n_t)
     panel_h = panel_w * top / width
-    # One grid (constrained layout aligns every panel): n_t columns a viscosity, a narrow empty
-    # column between viscosities.
+    # One grid: n_t columns a viscosity, a narrow empty column between viscosities. Its margins
+    # are fixed in inches (tick labels, the headings above each row, the colour bar, the nozzle
+    # key), not found by matplotlib's constrained layout, which measured every panel's ticks and
+    # took ~1.5 s of a `make fig1` of ~11 s (cProfile); the panels' content is always the same.
     ncol = len(visc) * n_t + len(visc) - 1
     ratios = ([1.0] * n_t + [0.12]) * (len(visc) - 1) + [1.0] * n_t
+    gap = 0.06  # between a case's panels, a fraction of a panel's width
+    left, right, top_in, bottom = 0.6, 1.0, 0.75, 0.5 + 0.22  # in; bottom: x labels and the key
+    head = 0.45  # in above each row: its case heading and its panels' times
+    width_in = panel_w * (sum(ratios) + gap * (ncol - 1))
+    fig_w = left + width_in + right
+    fig_h = top_in + len(rows) * panel_h + (len(rows) - 1) * head + bottom
     fig, grid = plt.subplots(len(rows), ncol, squeeze=False, sharex=True, sharey=True,
-                             layout="constrained", gridspec_kw=dict(width_ratios=ratios),
-                             figsize=(len(visc) * n_t * panel_w + 0.2 * (len(visc) - 1) + 1.6,
-                                      len(rows) * (panel_h + 0.45) + 1.0))
-    fig.get_layout_engine().set(w_pad=0.02, h_pad=0.03, wspace=0.02, hspace=0.0)
+                             figsize=(fig_w, fig_h),
+                             gridspec_kw=dict(width_ratios=ratios, left=left / fig_w,
+                                              right=1.0 - right / fig_w, bottom=bottom / fig_h,
+                                              top=1.0 - top_in / fig_h,
+                                              wspace=gap * ncol / sum(ratios), hspace=head / panel_h))
     for j in range(1, len(visc)):
         for ax in grid[:, j * (n_t + 1) - 1]:
             ax.set_visible(False)
@@ -292,11 +304,11 @@ def _snapshot_grid(sub, rows: list[str], path: Path, combo: dict, sweep, full: b
             axs = grid[i, j * (n_t + 1): j * (n_t + 1) + n_t]
             # The case's heading sits in the empty first line of its panels' titles (kept out of
             # the layout: counted in, its width would widen the first panel's column).
-            head = axs[0].annotate(f"({next(letters)}) {SCENE_NAMES.get(s, s)}, "
+            heading = axs[0].annotate(f"({next(letters)}) {SCENE_NAMES.get(s, s)}, "
                                    f"{_value_label('viscosity', v, model)}{note}", (0.0, 1.0),
                                    xycoords="axes fraction", xytext=(0.0, 13.0), textcoords="offset points",
                                    ha="left", va="bottom", fontsize=9, fontweight="bold")
-            head.set_in_layout(False)
+            heading.set_in_layout(False)
             ks = _snapshot_indices(case, max_times)
             for k_i, ax in enumerate(axs):
                 ax.set_xlim(0.0, width)
@@ -333,18 +345,21 @@ def _snapshot_grid(sub, rows: list[str], path: Path, combo: dict, sweep, full: b
     # No tick labels at the panel edges: "1.0" of one panel would run into "0.0" of the next.
     grid[0, 0].xaxis.set_major_locator(MaxNLocator(nbins=4, prune="both"))
     # extend: the scale stops at the 99th percentile; the few faster particles share its top colour.
-    fig.colorbar(ScalarMappable(norm, "viridis"), ax=grid, extend="max",
-                 shrink=min(0.8, 3.0 / len(rows) + 0.3), aspect=25, pad=0.01,
-                 label=f"speed ({u['speed']})")
+    span = fig_h - top_in - bottom
+    bar_h = min(0.8, 3.0 / len(rows) + 0.3) * span
+    cax = fig.add_axes([(left + width_in + 0.15) / fig_w, (bottom + 0.5 * (span - bar_h)) / fig_h,
+                        0.14 / fig_w, bar_h / fig_h], label="<colorbar>")  # matplotlib's own name
+    fig.colorbar(ScalarMappable(norm, "viridis"), cax=cax, extend="max", label=f"speed ({u['speed']})")
     if states:
         fig.legend(handles=[Patch(fc=fc, ec=NOZZLES["pouring"], label=f"nozzle {state}")
                             for state, fc in NOZZLES.items() if state in states],
-                   loc="outside lower center", ncols=3, fontsize=8, frameon=False)
+                   loc="lower center", bbox_to_anchor=(0.5, 0.0), ncols=3, fontsize=8, frameon=False)
     what = ", ".join(_value_label(d, combo[d], model) for d in combo if sweep.sizes[d] > 1)
-    head = "Fig. 1" if full else "Snapshots"
+    title = "Fig. 1" if full else "Snapshots"
     if reduced:
         what += "; the sweep's other values are in sweep.nc"
-    fig.suptitle(f"{head}: particles coloured by speed" + (f" ({what})" if what else ""), fontsize=10)
+    fig.suptitle(f"{title}: particles coloured by speed" + (f" ({what})" if what else ""), fontsize=10,
+                 y=1.0 - 0.08 / fig_h, va="top")
     return _save(fig, path, 150)
 
 
@@ -357,8 +372,8 @@ def _time_panels(sweep, variables: list[tuple], path: Path, panel=(3.6, 2.6)) ->
         return None
     units = _units(_models(sweep))
     fig, axes = plt.subplots(len(variables), len(scenes), squeeze=False, sharex="col", sharey="row",
-                             layout="constrained",
                              figsize=(panel[0] * len(scenes) + 0.6, panel[1] * len(variables) + 0.6))
+    many_lines = False
     for j, s in enumerate(scenes):
         ran = _ran(sweep, s)
         styles = _styles([sel for sel, _ in ran], sweep)
@@ -390,13 +405,23 @@ def _time_panels(sweep, variables: list[tuple], path: Path, panel=(3.6, 2.6)) ->
                 ax.set_yscale("log")
             if i == 0:
                 many = f"\n({len(ran)} cases, coloured by viscosity)" if len(ran) > MAX_LINES else ""
+                many_lines = many_lines or bool(many)
                 ax.set_title(SCENE_NAMES.get(s, s) + many, fontsize=10)
             if i == len(variables) - 1:
                 ax.set_xlabel(f"time ({units['time']})")
             if j == 0:
                 ax.set_ylabel(ylabel.format(**units))
             ax.grid(True, which="major", alpha=0.3)
-    _one_legend(fig, list(axes[0]))
+    # Margins fixed in inches (not matplotlib's constrained layout, which measured every panel's
+    # ticks: ~0.5 s a figure in `make fig1`): the two-line y labels and log ticks at the left, the
+    # scenes' titles above, the x label and the legend's rows below.
+    legend_rows = _one_legend(fig, list(axes[0]))
+    w, h = panel[0] * len(scenes) + 1.3, panel[1] * len(variables) + 0.3
+    left, top, bottom, gap = 1.0, 0.5 if many_lines else 0.35, 0.55 + 0.22 * legend_rows, 0.2
+    fig.set_size_inches(w, h + top + bottom)
+    fig.subplots_adjust(left=left / w, right=1.0 - 0.2 / w, top=1.0 - top / (h + top + bottom),
+                        bottom=bottom / (h + top + bottom), wspace=gap / (panel[0] - gap),
+                        hspace=gap / (panel[1] - gap))
     return _save(fig, path, 130)
 
 

@@ -76,7 +76,7 @@ def sweep(folder, scenes, viscosities=(0.25, 2.5), models=("wcsph",), **kw) -> x
 @pytest.fixture
 def figures(monkeypatch):
     """Every figure the plots module saves, {file name: figure}; the file is created empty (drawing
-    is test_the_fig1_png_is_drawn's: a constrained layout of 30 panels takes seconds)."""
+    is test_the_fig1_png_is_drawn's: 30 panels take a second)."""
     seen = {}
 
     def record(fig, path, dpi):
