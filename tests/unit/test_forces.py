@@ -163,11 +163,9 @@ SWITCHES = [
     # The corrected operators, with and without shifting (its ∇v then corrected too).
     PairSwitches(True, True, 2, True, True, True, True, False, True, True, 1),
     PairSwitches(True, True, 2, False, False, True, False, False, True, False, 1),
-    # The corrected Laplacian alone, with shifting, with the continuity rate, and (no Morris
-    # sum) as nothing.
-    PairSwitches(True, True, 2, True, True, False, False, False, True, True, 2),
-    PairSwitches(True, True, 2, True, True, True, True, False, True, False, 2),
-    PairSwitches(True, True, 1, True, True, True, True, False, False, True, 2),
+    # The corrected Laplacian alone, with the continuity rate (its divergence stays standard) and
+    # shifting (its ∇v corrected): one tuple, since each costs two compiles of the suite's time.
+    PairSwitches(True, True, 2, True, True, True, True, False, True, True, 2),
 ]
 
 

@@ -1,5 +1,7 @@
 """Corrected operators in the bulk (model.operators = "corrected"): a pressure gradient exact for
-linear fields and a viscous Laplacian exact for quadratic ones, on any particle arrangement.
+linear fields and a viscous Laplacian exact for quadratic ones, on any particle arrangement;
+model.operators = "laplacian" corrects the Laplacian alone (the momentum-form pressure gradient
+and the continuity's divergence stay standard, so nothing here acts at an impact but viscosity).
 
     M_i = Σ_j V_j ∇W_ij ⊗ x_ji                       (dimensionless 2 × 2, symmetric; V = m/ρ, m²)
     ∇p_i = M_i⁻¹ Σ_j V_j (p_j − p_i) ∇W_ij           (Bonet & Lok 1999; Pa/m)
@@ -15,7 +17,11 @@ and it does not regularise the particles either: use it with particle shifting (
 It does not conserve momentum exactly (M_i⁻¹ differs between i and j); the error is that of the
 gradient, second order in dx for smooth fields (Negi & Ramachandran 2022).
 
-Where it holds (measured, docs/accuracy.md "Corrected operators"): confined flows. With shifting
+The Laplacian alone (docs/accuracy.md "The corrected Laplacian alone"): Poiseuille's profile
+error 4.1 → 0.21 % at 20 across, every Fig. 1 case stable, Taylor–Green and the manufactured flows
+10–30 % worse (the standard sum's 4.4 % too little viscosity offset some excess dissipation).
+
+Where the full set holds (measured, docs/accuracy.md "Corrected operators"): confined flows. With shifting
 A = 8 and neither artificial viscosity nor δ-SPH (+solver=wcsph_corrected), Taylor–Green 50 × 50
 has a decay-rate error of 0.0014 (standard operators: 2.83) and the manufactured cells converge at
 order 1.5–2.3 (scenes/mms.py). Not at free-surface impacts: the Fig. 1 dam and streams at
