@@ -74,18 +74,21 @@ def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
     reached = np.flatnonzero(r["front"] >= 0.95 * r["case"].info["tank_width"])
     t_c = r["t"][reached[0]]
     assert 0.5 < t_c < 2.0, t_c
-    # Sloshing dies away in ~25 √(L/g) (μ = 0.25 Pa·s); after that it stays at rest for the rest
-    # of the run, which is more than 10 collapse times (measured: settled at 24.3, t_c = 1.1; at
-    # 20 with the pressure clamp p ≥ 0, whose lost tension damped the sloshing; the physical
-    # decay, the floor's boundary layer included, is ~4 × slower than the fitted one
-    # (docs/stability.md, "Long runs"), so numerical dissipation sets this time, and less of it
-    # is no fault).
+    # Sloshing dies away in ~30 √(L/g) (μ = 0.25 Pa·s); after that it stays at rest for the rest
+    # of the run, which is more than 10 collapse times (measured: settled at 30.8, t_c = 1.1, with
+    # particle shifting; 24.3 without it, 20 with the pressure clamp p ≥ 0, whose lost tension
+    # damped the sloshing; the physical decay, the floor's boundary layer included, is ~4 × slower
+    # than the fitted one (docs/stability.md, "Long runs"), so numerical dissipation sets this
+    # time, and less of it is no fault).
     t_rest = settled(r)
     assert r["t"][-1] - t_rest >= 10 * t_c, (t_rest, t_c)
     no_creep(r, t_rest)
-    # The last third is far below the rest threshold (measured: 5e-5 of the peak).
+    # The last third is below the rest threshold and still falling: the last tenth far below it
+    # (measured with shifting: 6.1e-4 and 1.9e-5 of the peak; 5e-5 for the last third without).
     last = r["t"] >= 2 / 3 * r["t"][-1]
-    assert r["ke"][last].max() < 0.2 * REST * r["ke"].max()
+    assert r["ke"][last].max() < REST * r["ke"].max()
+    tenth = r["t"] >= 0.9 * r["t"][-1]
+    assert r["ke"][tenth].max() < 0.1 * REST * r["ke"].max()
     # Nothing leaks: every particle is still in play and none has crossed the first row of wall
     # particles (0.5 dx behind each wall plane; the solver's guard stops a run beyond it).
     assert (r["n"] == r["n"][0]).all()
@@ -106,7 +109,8 @@ def test_streams_keep_pooling_and_nothing_escapes(scene):
     # The splash stays inside the tank: at most a fraction of a spacing into the wall layer
     # (measured: 0.03–0.18 dx at the impacts).
     assert r["excursion"].max() < 0.5, r["excursion"].max()
-    # The pool comes to rest (measured: by 25.5 and 35.4 √(L/g); 20–27 with the pressure clamp)
+    # The pool comes to rest (measured: by 25.8 and 37.5 √(L/g) with particle shifting, 25.5 and
+    # 35.4 without, 20–27 with the pressure clamp)
     # and stays there, for the last 10 √(L/g) at least, with no creep.
     t_rest = settled(r)
     assert r["t"][-1] - t_rest >= 10.0, t_rest
