@@ -371,8 +371,11 @@ def _time_panels(sweep, variables: list[tuple], path: Path, panel=(3.6, 2.6)) ->
     if not scenes or not variables:
         return None
     units = _units(_models(sweep))
+    # The panels' width and height (in) with the margins below; the height grows by the legend's
+    # rows once they are known (the legend's columns need the final width).
+    w, h = panel[0] * len(scenes) + 1.3, panel[1] * len(variables) + 0.3
     fig, axes = plt.subplots(len(variables), len(scenes), squeeze=False, sharex="col", sharey="row",
-                             figsize=(panel[0] * len(scenes) + 0.6, panel[1] * len(variables) + 0.6))
+                             figsize=(w, h))
     many_lines = False
     for j, s in enumerate(scenes):
         ran = _ran(sweep, s)
@@ -416,7 +419,6 @@ def _time_panels(sweep, variables: list[tuple], path: Path, panel=(3.6, 2.6)) ->
     # ticks: ~0.5 s a figure in `make fig1`): the two-line y labels and log ticks at the left, the
     # scenes' titles above, the x label and the legend's rows below.
     legend_rows = _one_legend(fig, list(axes[0]))
-    w, h = panel[0] * len(scenes) + 1.3, panel[1] * len(variables) + 0.3
     left, top, bottom, gap = 1.0, 0.5 if many_lines else 0.35, 0.55 + 0.22 * legend_rows, 0.2
     fig.set_size_inches(w, h + top + bottom)
     fig.subplots_adjust(left=left / w, right=1.0 - 0.2 / w, top=1.0 - top / (h + top + bottom),
