@@ -34,7 +34,7 @@ floor_damp: 0.0             # clamp_damp only
 v_max: 0.0                  # speed cap (m s-1), 0 = none
 velocity_damp: 1.0          # clamp_damp only
 dt: 0.0                     # fixed step (s); with timestep=adaptive only the first guess (0: derived)
-cfl: 0.375                  # CFL limit: dt <= cfl h / (c + |v|max), h the support radius (3 x PySPH's)
+cfl: 0.5                    # CFL limit: dt <= cfl h / (c + |v|max), h the support radius (4 x PySPH's)
 visc_number: 0.03125        # viscous limit: dt <= visc_number h^2 / nu, nu = mu / rho0
 force_number: 0.177         # force limit: dt <= force_number sqrt(h / |a|max)
 safety: 1.0                 # factor on the adaptive step

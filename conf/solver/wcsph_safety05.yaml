@@ -1,5 +1,5 @@
 # @package _global_
-# wcsph with half the adaptive time step: CFL number 0.1875 (1.5 x PySPH's; the default is 0.375).
+# wcsph with half the adaptive time step: CFL number 0.25 (2 x PySPH's; the default is 0.5).
 defaults:
   - override /model: wcsph
 model:

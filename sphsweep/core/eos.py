@@ -63,6 +63,17 @@ def sound_speed(prm):
     return math.sqrt(prm.k_gas)
 
 
+@jit
+def sound_speed_at(compression, prm):
+    """The largest sound speed of the EOS in fluid compressed by up to `compression` = max (ρ − ρ0)/ρ0
+    (m/s): Tait's c = √(dp/dρ) = c0 (ρ/ρ0)^((γ−1)/2), the ideal gas's √k (tension, ρ < ρ0, is
+    slower than c0 and leaves the bound at c0)."""
+    if prm.eos == TAIT:
+        r = 1.0 + max(compression, 0.0)
+        return prm.c0 * r ** (0.5 * (prm.gamma - 1.0))
+    return math.sqrt(prm.k_gas)
+
+
 @pjit
 def update_pressure(rho, p, kind, active, prm):
     """p_i = p(ρ_i) for every active fluid particle (walls get theirs from boundary.py)."""

@@ -81,14 +81,15 @@ class Model:
     velocity_damp: float = 1.0
     dt: float = 0.0  # fixed step (s); with timestep=adaptive only the first guess
     # PySPH's 0.25, 0.125, 0.25 are per smoothing length, which is half our support radius h:
-    # cfl 0.125 is PySPH's. wcsph takes three times that (issue 16, docs/stability.md "The default
-    # step"): `verlet` is neutral to 7.3 × it in the linear analysis (5.5 × with δ-SPH), no
-    # accuracy-ladder error grew by more than 2.2 % from its value at 0.125 up to 0.5, and without
-    # the pressure clamp the stability map is stable on every cell at 0.375 (54 of 54) and on 53
-    # of 54 at 0.5 (with the clamp 0.5 failed 14, which kept the default at 0.25 until f3c230c).
+    # cfl 0.125 is PySPH's. wcsph takes four times that (issue 16, docs/stability.md "The default
+    # step"): `verlet` is neutral to 7.3 × it in the linear analysis (5.5 × with δ-SPH); with
+    # particle shifting on, the stability map is stable on all 108 cells at safety ≤ 1 at 0.5
+    # (it lost one of 54 at 0.5 as safety 2 on f3c230c's core, where the viscous limit doubled
+    # too), and every accuracy-ladder error at 0.5 is within 9 % of its value at 0.375 (12 of 18
+    # lower). 0.625 passes the ladders too but sits at 0.97 of the smallest predicted linear edge.
     # leapfrog and symplectic_euler need 0.125 (their edge is 1.01 × it;
     # conf/solver/wcsph_leapfrog.yaml sets it, app/config.py warns).
-    cfl: float = 0.375
+    cfl: float = 0.5
     visc_number: float = 0.03125
     force_number: float = 0.177
     safety: float = 1.0

@@ -51,7 +51,8 @@ SCAN_CHUNK = 4096
 
 @pjit
 def scan(pa, prm, budget):
-    """(vmax, amax, density error max, status code, n active fluid) over the active fluid.
+    """(vmax, amax, density error max, status code, n active fluid, compression max) over the
+    active fluid (compression: max (ρ − ρ0)/ρ0, for the CFL limit's sound speed).
 
     budget (J/m): the mechanical energy put in so far, for the energy guard. Threads scan chunks of
     SCAN_CHUNK particles into partial results, combined in chunk order (the sums are reproducible
@@ -123,7 +124,7 @@ def scan(pa, prm, budget):
         code = 4
     elif prm.guard_energy > 0.0 and budget > 0.0 and ke > prm.guard_energy * budget:
         code = 6
-    return vmax, math.sqrt(a2), derr, code, int(n_fluid)
+    return vmax, math.sqrt(a2), derr, code, int(n_fluid), comp
 
 
 @jit
@@ -201,11 +202,11 @@ def make_advance(step):
             budget = e0
             for e in range(table.shape[0]):
                 budget += table[e, EENERGY]
-            vmax, amax, derr, status, n_fluid = scan(pa, prm, budget)
+            vmax, amax, derr, status, n_fluid, comp = scan(pa, prm, budget)
             work += n_fluid
             if status != 0:
                 break
-            dt = next_dt(vmax, amax, prm)
+            dt = next_dt(vmax, amax, comp, prm)
             if dt < prm.dt_min:
                 status = 5
                 break
@@ -290,12 +291,12 @@ class Solver:
         self.grid.n_grid = n_grid
         ke, pe = energy(pa, self.prm)
         self.e0 = float(ke + pe)
-        vmax, amax, derr, code, _ = scan(pa, self.prm, self.e0 if self.e0 > 0 else 0.0)
+        vmax, amax, derr, code, _, comp = scan(pa, self.prm, self.e0 if self.e0 > 0 else 0.0)
         self.vmax, self.density_error = vmax, derr
         if code != 0:
             self._stop(code)
         else:
-            self.dt = float(next_dt(vmax, amax, self.prm))
+            self.dt = float(next_dt(vmax, amax, comp, self.prm))
 
     def _stop(self, code: int) -> None:
         self.status = "diverged"

@@ -108,10 +108,10 @@ def test_scenario_files_hold_no_values(path):
 
 
 def test_leapfrog_past_its_edge_is_warned_not_refused(hydra_conf, caplog):
-    # wcsph's CFL number 0.375 is verlet's; leapfrog's edge is 1.01 × 0.125 (docs/stability.md).
+    # wcsph's CFL number 0.5 is verlet's; leapfrog's edge is 1.01 × 0.125 (docs/stability.md).
     with caplog.at_level("WARNING", logger="sphsweep"):
         cfg = run("+scenario=dam", "model.integrator=leapfrog")
-    assert cfg.model.integrator == "leapfrog" and cfg.model.cfl == 0.375
+    assert cfg.model.integrator == "leapfrog" and cfg.model.cfl == 0.5
     assert "past its linear stability edge" in caplog.text and "+solver=wcsph_leapfrog" in caplog.text
     caplog.clear()
     with caplog.at_level("WARNING", logger="sphsweep"):

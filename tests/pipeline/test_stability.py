@@ -14,8 +14,8 @@ import xarray as xr
 
 from .test_sweep import ROOT, sphsweep
 
-# wcsph dam, 120 particles, 0.3 √(L/g) (about 100 steps at safety 1): a few seconds in all. Safety 8
-# is 24 × PySPH's CFL step (wcsph's CFL number is three times PySPH's).
+# wcsph dam, 120 particles, 0.3 √(L/g) (about 75 steps at safety 1): a few seconds in all. Safety 8
+# is 32 × PySPH's CFL step (wcsph's CFL number is four times PySPH's).
 GRID = ["+experiment=stability", "+scenario=dam", "model.safety=1,8", "viscosity=0,10",
         "model.c0_factor=10", "scenario.n_particles=120", "scenario.duration=0.3",
         "scenario.output_every=0.1", "progress=false"]
@@ -33,7 +33,8 @@ def cases(d: Path):
     out = []
     for p in sorted(d.rglob("diagnostics.nc")):
         with xr.open_dataset(p) as ds:
-            out.append((dict(ds.attrs), json.loads(ds.attrs["sweep_coords"]), ds["dt"].values[0]))
+            out.append((dict(ds.attrs), json.loads(ds.attrs["sweep_coords"]), ds["dt"].values[0],
+                        float(ds["density_max"].values[0])))
     return out
 
 
@@ -51,7 +52,7 @@ def test_map_matches_every_case(stress):
     assert list(m["status_class"].dims) == ["scenario", "viscosity", "model", "model_safety"]
     found = cases(d)
     assert len(found) == 4
-    for attrs, cc, dt0 in found:
+    for attrs, cc, dt0, rho_max0 in found:
         cell = m.sel(scenario=cc["scenario"], viscosity=cc["viscosity"], model=cc["model"],
                      model_safety=cc["model_safety"])
         expected = {"completed": 0, "diverged": 1}[attrs["status"]]
@@ -64,8 +65,10 @@ def test_map_matches_every_case(stress):
             assert str(cell["reason"].values) == "" and np.isnan(float(cell["t_diverged"]))
         assert int(cell["steps"]) == attrs["steps"]
         # The predicted CFL limit is the solver's own first step: at rest (v = 0) the column's
-        # accelerations are small, so dt(0) = safety · cfl · h / c0 (to round-off).
-        assert dt0 == pytest.approx(cc["model_safety"] * float(cell["dt_cfl0"]), rel=1e-12)
+        # accelerations are small, so dt(0) = safety · cfl · h / c, c the sound speed at the
+        # column's largest (hydrostatic, ~0.5 %) compression: c0 (ρ/ρ0)³ (to round-off).
+        c_over_c0 = (rho_max0 / 1000.0) ** 3
+        assert dt0 == pytest.approx(cc["model_safety"] * float(cell["dt_cfl0"]) / c_over_c0, rel=1e-12)
         assert str(cell["limit_at_rest"].values) == "cfl"
 
 
@@ -77,23 +80,23 @@ def test_far_past_the_limit_diverges_with_a_reason_and_a_time(stress):
     for mu in (0.0, 10.0):
         cell = bad.sel(viscosity=mu)
         assert "compression" in str(cell["reason"].values) or "speed" in str(cell["reason"].values)
-        # Stopped within a few steps (~100 make the run at safety 1), at a time inside the run.
+        # Stopped within a few steps (~75 make the run at safety 1), at a time inside the run.
         assert 0 < int(cell["steps"]) < 20
         assert 0.0 < float(cell["t_diverged_scaled"]) < 0.3
         # The linear analysis predicts it: the `verlet` edge at rest lies at 5.5 × PySPH's CFL
-        # step (δ-SPH's explicit diffusion sets it), 1.83 × wcsph's (three times PySPH's), so a
-        # step 8× wcsph's is 4.4× the edge.
-        assert float(cell["step_over_linear"]) == pytest.approx(8.0 / 1.83, rel=0.05)
+        # step (δ-SPH's explicit diffusion sets it), 1.375 × wcsph's (four times PySPH's), so a
+        # step 8× wcsph's is 5.8× the edge.
+        assert float(cell["step_over_linear"]) == pytest.approx(8.0 / 1.375, rel=0.05)
         assert float(cell["predicted_stable"]) == 0.0
     good = m.sel(scenario="dam", model="wcsph", model_safety=1.0)
     assert (good["status_class"].values == 0).all()
     # Measured edge per column: stable up to 1, first divergence at 8.
     assert (m["safety_stable_max"].values == 1.0).all()
     assert (m["safety_diverged_min"].values == 8.0).all()
-    # The predicted edge at rest, 5.5 × PySPH's limits (leapfrog's was 1.0), 1.83 × wcsph's CFL
+    # The predicted edge at rest, 5.5 × PySPH's limits (leapfrog's was 1.0), 1.375 × wcsph's CFL
     # step, and the flow's speed in the CFL limit raises it by 1 + 1/c0_factor = 1.1.
     edge = m["safety_edge_rest"].sel(model_safety=1.0).values
-    assert ((edge > 1.7) & (edge < 2.0)).all()
+    assert ((edge > 1.28) & (edge < 1.5)).all()
     np.testing.assert_allclose(m["safety_edge_flow"].sel(model_safety=1.0).values / edge, 1.1,
                                rtol=1e-9)
     assert "dam/wcsph: 2 stable, 2 diverged, 0 failed of 4" in m.attrs["summary"]

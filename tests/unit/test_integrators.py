@@ -57,11 +57,13 @@ def test_scan_matches_numpy_across_chunks():
     last = np.flatnonzero(fl)[-1]
     p.v[last] = (3.0, 4.0)
     p.a[last] = (60.0, 80.0)
-    vmax, amax, derr, code, n_fluid = scan(p.arrays(), prm, 1e30)
+    p.rho[last] = 1030.0
+    vmax, amax, derr, code, n_fluid, comp = scan(p.arrays(), prm, 1e30)
     assert n_fluid == fl.sum()
     assert vmax == pytest.approx(np.linalg.norm(p.v[fl], axis=1).max(), rel=1e-15) and vmax == 5.0
     assert amax == pytest.approx(100.0, rel=1e-15)
     assert derr == pytest.approx((np.abs(p.rho[fl] - 1000.0) / 1000.0).max(), rel=1e-12)
+    assert comp == pytest.approx((p.rho[fl] / 1000.0 - 1.0).max(), rel=1e-12) and comp == pytest.approx(0.03)
     assert code == 0
     # A non-finite value in the last chunk only, and a budget the kinetic energy exceeds.
     for field in ("v", "a", "x"):

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from sphsweep.analysis.stability_theory import lattice_operators, linear_step_limit, predict
+from sphsweep.core.timestep import limits_py
 
 # A lattice of unit spacing, unit sound speed: dt comes out in units of dx/c.
 LATTICE = dict(h=2.5, dx=1.0, volume=1.0, c=1.0, pressure="momentum", viscosity="morris")
@@ -102,6 +103,10 @@ def test_predicted_limits_are_the_time_steps_own(name, mu):
     assert p["dt_adaptive_flow"] == pytest.approx(min(flow, visc, force), rel=1e-14)
     limits = {"cfl": cfl, "viscous": visc, "force": force}
     assert p["limit_at_rest"] == min(limits, key=limits.get)
+    # In compressed fluid the CFL limit takes the sound speed there (Tait: c0 (ρ/ρ0)³ at γ = 7).
+    c_comp = c * (1.2 ** 3 if model.eos == "tait" else 1.0)
+    assert limits_py(0.0, 1.0, prm, compression=0.2)["dt_cfl"] == pytest.approx(
+        prm.cfl * prm.h / c_comp, rel=1e-14)
 
 
 @pytest.mark.slow

@@ -32,12 +32,15 @@ def bounce(integrator, speed, c0_factor=10.0):
     return abs(s.state.v[i, 0]) / speed
 
 
-@pytest.mark.parametrize("speed", [2.0, 7.5])
-def test_wall_bounce_creates_no_energy(speed):
+@pytest.mark.parametrize("speed, c0_factor", [(2.0, 10.0), (7.5, 10.0), (7.5, 5.0)])
+def test_wall_bounce_creates_no_energy(speed, c0_factor):
     # Walls at rest can only take energy: the rebound must not be faster than the approach.
-    # Measured 0.994 and 0.993; AV (α = 0.02) and δ-SPH take a little, so not much below 1 either
-    # (0.9: a bounce that loses 20 % of its energy would be a damping fault of its own).
-    ratio = bounce("verlet", speed)
+    # Measured 0.9935, 0.9929 and 0.9972 at wcsph's CFL number 0.5 (7.5 m/s is Mach 0.24 and
+    # 0.48); with the rest sound speed c0 in the CFL limit instead of the compressed fluid's
+    # (timestep.py) the second came back 1.0041 × and the third 0.9997 ×, and at CFL 0.45 the third
+    # 1.0082 ×. The artificial viscosity (α = 0.02) takes a little, so not much below 1 either (0.9:
+    # a bounce that loses 20 % of its energy would be a damping fault of its own).
+    ratio = bounce("verlet", speed, c0_factor)
     assert 0.9 < ratio <= 1.0, ratio
 
 
