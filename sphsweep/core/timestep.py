@@ -15,11 +15,12 @@ PySPH's, from its stability map and accuracy ladders (models.Model.cfl); the pap
 leapfrog / symplectic_euler variants keep 0.125.
 
 c_max is the EOS's sound speed at the largest compression of the fluid (eos.sound_speed_at): Tait's
-c = c0 (ρ/ρ0)³ at γ = 7, so a jet that hits a wall at a quarter of c0 and compresses by 25 %
-carries sound at 1.95 c0 there, and a step set by c0 alone is twice the CFL number it claims. With
-it, a lone particle fired at a wall at 7.5 m/s (c0 = 31 m/s, tests/unit/test_verlet.py) leaves at
-0.99 × its speed at CFL 0.5, where c0 alone sent it back 0.2 % faster on average over contact
-phases (up to 0.6 %); in the bulk at Mach 0.1 (ρ within ~1 % of ρ0) it shortens the step by ~3 %.
+c = c0 (ρ/ρ0)³ at γ = 7, so fluid compressed by 25 % (a jet that hits a wall at about a quarter
+of c0: water hammer) carries sound at 1.95 c0, and a step set by c0 alone is twice the CFL number
+it claims there. With it, a lone particle fired at a wall at 7.5 m/s (c0 = 31 m/s,
+tests/unit/test_verlet.py) leaves at 0.993 × its speed at CFL 0.5, where c0 alone sent it back
+0.2 % faster on average over contact phases (up to 0.6 %); over the stability map's cells it
+takes 1.4 % more steps than c0 alone at c0_factor 10 (median; 4.7 % at 5), docs/stability.md.
 
 Notes: a fixed dt above these limits is the commonest way to blow a run up after a change of
 resolution or viscosity; the stability map (make stress; docs/stability.md) shows where the edge really is.
