@@ -75,8 +75,8 @@ def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
     t_c = r["t"][reached[0]]
     assert 0.5 < t_c < 2.0, t_c
     # Sloshing dies away in ~30 √(L/g) (μ = 0.25 Pa·s); after that it stays at rest for the rest
-    # of the run, which is more than 10 collapse times (measured: settled at 30.8, t_c = 1.1, with
-    # particle shifting; 24.3 without it, 20 with the pressure clamp p ≥ 0, whose lost tension
+    # of the run, which is more than 10 collapse times (measured: settled at 33.2, t_c = 1.1, with
+    # particle shifting at CFL 0.5; 30.8 at 0.375; 24.3 without shifting, 20 with the pressure clamp p ≥ 0, whose lost tension
     # damped the sloshing; the physical decay, the floor's boundary layer included, is ~4 × slower
     # than the fitted one (docs/stability.md, "Long runs"), so numerical dissipation sets this
     # time, and less of it is no fault).
@@ -84,7 +84,8 @@ def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
     assert r["t"][-1] - t_rest >= 10 * t_c, (t_rest, t_c)
     no_creep(r, t_rest)
     # The last third is below the rest threshold and still falling: the last tenth far below it
-    # (measured with shifting: 6.1e-4 and 1.9e-5 of the peak; 5e-5 for the last third without).
+    # (measured: 8.1e-4 and 4.4e-5 of the peak; 6.1e-4 and 1.9e-5 at CFL 0.375; 5e-5 for the
+    # last third without shifting).
     last = r["t"] >= 2 / 3 * r["t"][-1]
     assert r["ke"][last].max() < REST * r["ke"].max()
     tenth = r["t"] >= 0.9 * r["t"][-1]
@@ -109,8 +110,8 @@ def test_streams_keep_pooling_and_nothing_escapes(scene):
     # The splash stays inside the tank: at most a fraction of a spacing into the wall layer
     # (measured: 0.03–0.18 dx at the impacts).
     assert r["excursion"].max() < 0.5, r["excursion"].max()
-    # The pool comes to rest (measured: by 25.8 and 37.5 √(L/g) with particle shifting, 25.5 and
-    # 35.4 without, 20–27 with the pressure clamp)
+    # The pool comes to rest (measured: by 28.3 and 37.9 √(L/g) at CFL 0.5, 25.8 and 37.5 at
+    # 0.375, 25.5 and 35.4 without shifting, 20–27 with the pressure clamp)
     # and stays there, for the last 10 √(L/g) at least, with no creep.
     t_rest = settled(r)
     assert r["t"][-1] - t_rest >= 10.0, t_rest

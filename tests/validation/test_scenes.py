@@ -97,13 +97,14 @@ def test_martin_moyce_small():
 
 def test_fig1_stream_bulk_density():
     # A Fig. 1 case: single_stream, 500 particles, μ = 0.25 Pa·s, to 8 √(L/g). The 99th
-    # percentile of |ρ − ρ0|/ρ0 over the bulk: its median over the outputs 0.38 %, its peak (an
-    # impact, one output long) 3.49 %, every particle's error 3.6 % at most (measured with wcsph's
-    # defaults, particle shifting A = 2 at CFL 0.375, `make fig1`; without shifting 0.33 %, 2.13 %,
-    # 4.4 %). With the pressure clamp p ≥ 0 (wcsph's default before f3c230c) they were 0.77 %,
-    # 32 % and 53 %: a particle whose continuity density fell in the falling jet kept the deficit
-    # in the pool. The bounds: the median 0.6 %, the peak 4 %, every particle 5 %; each fails the
-    # clamp. (The other five cases peak at 1.6-2.7 %: docs/accuracy.md.)
+    # percentile of |ρ − ρ0|/ρ0 over the bulk: its median over the outputs 0.34 %, its peak (an
+    # impact, one output long) 2.50 %, every particle's error 4.4 % at most (measured with wcsph's
+    # defaults, particle shifting A = 2 at CFL 0.5 with the compressed sound speed, `make fig1`;
+    # 0.38 %, 3.49 %, 3.6 % at CFL 0.375; without shifting 0.33 %, 2.13 %, 4.4 %). With the
+    # pressure clamp p ≥ 0 (wcsph's default before f3c230c) they were 0.77 %, 32 % and 53 %: a
+    # particle whose continuity density fell in the falling jet kept the deficit in the pool. The
+    # bounds: the median 0.6 %, the peak 4 %, every particle 5 %; each fails the clamp. (The other
+    # five cases peak at 0.6-3.1 %: docs/stability.md "The default step since f7933fc".)
     case, recs, s = run("single_stream", mu=0.25)
     p99 = np.array([r["density_error_bulk_p99"] for r in recs])
     assert np.nanmedian(p99) < 0.006
