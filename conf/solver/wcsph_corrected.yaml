@@ -12,3 +12,8 @@ model:
   shifting: 8.0
   av_alpha: 0.0
   delta: 0.0
+  # Half wcsph's step: without AV and delta-SPH nothing damps the acoustic noise, and the
+  # manufactured cells (tests/unit/test_verification.py, 20^2 / 40^2 / 80^2) lose their order
+  # at wcsph's CFL 0.5: velocity L1 error 5.0 / 3.0 % there, 1.26 / 0.43 / 0.26 % at 0.375,
+  # 1.33 / 0.42 / 0.155 % at 0.25 (orders 1.67, 1.43; measured 2026-12-15).
+  cfl: 0.25

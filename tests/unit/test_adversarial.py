@@ -212,16 +212,20 @@ def test_particles_started_in_the_wall_paper_trip_the_energy_guard():
 def test_all_in_one_cell_wcsph_blows_up_within_two_steps():
     # 200 particles within 1e-3 dx of one point. The continuity density starts from the
     # lattice's hydrostatic values, so the start looks sound to the guards; the pile's pair terms
-    # (r ≪ dx) then compress it and fling particles out within two steps. The state at the stop
-    # trips both the speed guard (speed > c0) and the compression guard (ρ > 1.3 ρ0); the scan
-    # reports speed first. Either way it is stopped, not run to the end.
+    # (r ≪ dx) then compress it and fling particles out within two steps: the compression guard
+    # (ρ > 1.3 ρ0) stops it after the first (measured at CFL 0.5 with the compressed sound speed;
+    # at 0.375 with c0 the state at the stop tripped the speed guard (speed > c0) too, which the
+    # scan reports first). Either way it is stopped, not run to the end.
     case = build("wcsph")
     one_cell(case)
     s, res, r = run(case)
-    assert res.status == "diverged" and "runaway speed" in res.reason, res
-    assert 1 <= res.steps <= 2
+    assert res.status == "diverged" and 1 <= res.steps <= 2, res
     f = s.state.fluid
-    assert np.hypot(*s.state.v[f].T).max() > case.params.c0
+    speed = np.hypot(*s.state.v[f].T).max()
+    if "runaway speed" in res.reason:
+        assert speed > case.params.c0
+    else:
+        assert "compression" in res.reason, res
     assert s.state.rho[f].max() > 1.3 * case.params.rho0
 
 

@@ -14,7 +14,7 @@ from sphsweep.scenes import get_scene
 
 CORRECTED = get_model("wcsph").with_(operators="corrected")
 # conf/solver/wcsph_corrected.yaml, the confined-flow solver.
-CONFINED = CORRECTED.with_(shifting=8.0, av_alpha=0.0, delta=0.0)
+CONFINED = CORRECTED.with_(shifting=8.0, av_alpha=0.0, delta=0.0, cfl=0.25)  # conf/solver/wcsph_corrected.yaml
 
 
 def order(e1, e2):
@@ -74,8 +74,9 @@ def mms_error(n, model, walls=False):
 
 def test_the_periodic_scheme_converges_at_order_one_and_a_half():
     """The whole scheme on the manufactured cells (Re = 50, to t = L/U), 20² and 40² particles, with
-    the confined-flow solver: velocity L1 error 2.14 % and 0.43 %, order 2.3 (measured; 0.16 % at
-    80²). The test holds the order at 1.5."""
+    the confined-flow solver at its CFL number 0.25: velocity L1 error 1.33 % and 0.42 %, order
+    1.67 (measured; 0.155 % at 80²). At wcsph's 0.5 it was 5.0 % and 3.0 %, order 0.75: the
+    scheme has no damping, and its step is the preset's. The test holds the order at 1.5."""
     e1, e2 = mms_error(400, CONFINED), mms_error(1600, CONFINED)
     assert e2 < 0.01
     assert order(e1, e2) >= 1.5
