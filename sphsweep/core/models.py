@@ -85,8 +85,10 @@ class Model:
     # step"): `verlet` is neutral to 7.3 × it in the linear analysis (5.5 × with δ-SPH); with
     # particle shifting on, the stability map is stable on all 108 cells at safety ≤ 1 at 0.5
     # (it lost one of 54 at 0.5 as safety 2 on f3c230c's core, where the viscous limit doubled
-    # too), and every accuracy-ladder error at 0.5 is within 9 % of its value at 0.375 (12 of 18
-    # lower). 0.625 passes the ladders too but sits at 0.97 of the smallest predicted linear edge.
+    # too), and with the compressed fluid's sound speed in the limit (timestep.py) every
+    # accuracy-ladder error at 0.5 is within 2.7 % of its value at 0.375 (8 of 18 lower) and a
+    # wall bounce creates no energy. 0.625 passes the ladders too, but its bounce gains and it
+    # sits at 0.97 of the smallest predicted linear edge.
     # leapfrog and symplectic_euler need 0.125 (their edge is 1.01 × it;
     # conf/solver/wcsph_leapfrog.yaml sets it, app/config.py warns).
     cfl: float = 0.5
