@@ -10,9 +10,12 @@ viewer's dark theme), from 0 to the run's speed scale; a colour bar above the re
 title state the key. The recording and its application id are named by the case.
 
 Everything is on the `frame` (output index) and `sim_time` (simulated seconds) timelines. Each
-case writes its own file through its own `RecordingStream` with a unique recording id, flushed and
-finalised at the end (several cases can share one process under Hydra's basic launcher), to a
-temporary name renamed on success.
+case has its own `RecordingStream` with a unique recording id (several cases can share one process
+under Hydra's basic launcher). Its encoded bytes are held by Rerun (a binary stream, about 4 kB per
+frame of 500 particles) and written by Python when the case ends, to a temporary name renamed on
+success: Rerun's own file sink stops on a write error (a full disk, a file-size limit) with no error
+raised, and its `flush` then waits, at times forever, for a writer thread that has died
+(tests/pipeline/test_trust.py hung 1 run in 4 under `ulimit -f`); Python's write raises OSError.
 """
 
 import math
@@ -45,6 +48,8 @@ LABELS = {
 }
 # Viridis from this fraction up: its darkest purples vanish on the viewer's dark theme.
 CMAP_START = 0.2
+# Seconds Rerun may take to encode what is still queued when a case ends (milliseconds measured).
+FLUSH_TIMEOUT = 120.0
 # The root entity: the 2D view draws y downwards, this flips it so gravity points down the screen.
 ROOT = "tank"
 FLIP = (1.0, -1.0, 1.0)
@@ -164,7 +169,9 @@ wcsph; clipped above); the nozzles of a scene with emitters are drawn.
         self.si = si_units(coords)
         self.recording_id = str(uuid.uuid4())
         self.rec = rr.RecordingStream(application_id(case, coords), recording_id=self.recording_id)
-        self.rec.save(self.tmp, default_blueprint=self.blueprint(case))
+        self.stream = self.rec.binary_stream()
+        # What save(default_blueprint=...) sends: the layout a "reset blueprint" returns to.
+        self.rec.send_blueprint(self.blueprint(case), make_active=False, make_default=True)
         self.rec.send_recording_name(self.title)
         self.rec.log(ROOT, rr.Transform3D(scale=FLIP), static=True)
         walls = [np.asarray(seg, dtype=float) for seg in case.walls]
@@ -244,18 +251,27 @@ wcsph; clipped above); the nozzles of a scene with emitters are drawn.
         self.frames += 1
 
     def close(self, keep: bool = True) -> None:
-        """Flush and finalise the file, check it, rename it into place (or remove it when keep is
-        False).
+        """Encode what was logged, write it, check it, rename it into place (or drop it when keep
+        is False).
 
-        Rerun's writer reports no write error (a full disk, a file-size limit): the file is read
-        back, and one that lacks any logged frame is removed and an OSError raised, so a case never
-        counts a damaged recording as written (tests/pipeline/test_trust.py).
+        A write error (a full disk, a file-size limit) raises OSError. The written file is also
+        read back, and one that lacks any logged frame is removed and an OSError raised, so a case
+        never counts a damaged recording as written (tests/pipeline/test_trust.py).
         """
-        self.rec.flush()
-        self.rec.disconnect()
+        try:
+            data = self.stream.read(flush=True, flush_timeout_sec=FLUSH_TIMEOUT) or b""
+        finally:
+            self.rec.disconnect()
         if not keep:
-            self.tmp.unlink(missing_ok=True)
             return
+        try:
+            with open(self.tmp, "wb") as f:
+                f.write(data)
+                f.flush()
+                os.fsync(f.fileno())
+        except OSError as e:
+            self.tmp.unlink(missing_ok=True)
+            raise OSError(f"{self.path.name} could not be written: {e}") from e
         try:
             frames = len(particle_frames(self.tmp))
         except Exception as e:  # noqa: BLE001 - an unreadable file is a failed write

@@ -158,13 +158,17 @@ def test_a_recording_cut_short_fails_the_case(tmp_path):
     cmd = " ".join([sys.executable, "-m", "sphsweep", "+scenario=dam", "scenario.duration=2",
                     "scenario.output_every=0.05", "snapshots=1", "progress=false", f"hydra.run.dir={tmp_path}"])
     env = dict(os.environ, NUMBA_NUM_THREADS="1", HYDRA_FULL_ERROR="0")
+    # The same case for one output first, without the limit: numba's cache files (often over
+    # 150 kB) must be written before the limit applies, or the case fails compiling, not recording.
+    warm = cmd.replace("scenario.duration=2", "scenario.duration=0.05") + "_warm"
+    subprocess.run(["bash", "-c", warm], cwd=ROOT, env=env, capture_output=True, timeout=600, check=True)
     r = subprocess.run(["bash", "-c", f"ulimit -f 150; {cmd}"], cwd=ROOT, env=env, capture_output=True,
                        text=True, timeout=600)
     assert r.returncode == 1, r.stderr[-2000:]
     assert not (tmp_path / "particles.rrd").exists()
     a = attrs(tmp_path)
-    # Rerun's writer either stops ("File-writer thread shut down prematurely") or leaves a file
-    # that reads back short ("particles.rrd is incomplete"): either way a failed write.
+    # Python's write of the encoded recording fails (EFBIG: Python ignores SIGXFSZ). Until 1c09bf7
+    # Rerun's file sink wrote it, which stopped with no error and, 1 run in 4, hung in flush.
     assert a["status"] == "failed" and "WriteError: particles.rrd" in a["reason"], a["reason"]
 
 
