@@ -39,10 +39,13 @@ VARIABLES = {
     # Validation scenes' error measures (scenes/<name>.py defines each); a third entry names the
     # dimension of an array-valued one (its coordinate is in Case.coords).
     "front_error": ("relative error of Z/a against Martin & Moyce (1952) at this T", "1"),
-    "hydrostatic_error_max": ("max over probes of |p - rho0 g (H - y)| / (rho0 g H)", "1"),
-    "hydrostatic_error_mean": ("mean over probes of |p - rho0 g (H - y)| / (rho0 g H)", "1"),
+    "hydrostatic_error_max": ("max over probes of |p - p_exact| / (rho0 g H)", "1"),
+    "hydrostatic_error_mean": ("mean over probes of |p - p_exact| / (rho0 g H)", "1"),
     "pressure_probe": ("SPH-interpolated pressure at the probe", "Pa", "probe_depth"),
-    "pressure_exact": ("hydrostatic pressure rho0 g(t) (H - y) at the probe", "Pa", "probe_depth"),
+    "pressure_exact": ("pressure at the probe of the model's fluid at rest: dp/dy = -rho(p) g(t), "
+                       "the column's weight at the floor", "Pa", "probe_depth"),
+    "pressure_incompressible": ("incompressible hydrostatic pressure rho0 g(t) (H - y) at the probe", "Pa",
+                                "probe_depth"),
     "ke_ratio_error": ("relative error of KE/KE(0) against exp(2bt)", "1"),
     "umax_error": ("relative error of max|u| against U exp(bt)", "1"),
     "velocity_l1_error": ("mean |u - u_exact| over the mean |u_exact|", "1"),
@@ -64,6 +67,7 @@ SUMMARIES = {
     "front_error_max_all": "max |relative error| of Z/a over every data point the tank allows",
     "hydrostatic_error_max": "max over probes of the error of the pressure averaged over the last quarter, over rho0 g H",
     "hydrostatic_error_mean": "mean over probes of the error of the pressure averaged over the last quarter, over rho0 g H",
+    "hydrostatic_error_incompressible_max": "hydrostatic_error_max against rho0 g (H - y), the incompressible pressure",
     "hydrostatic_error_instant_max": "largest instantaneous probe error in the last quarter, over rho0 g H",
     "hydrostatic_ringing": "largest standard deviation of a probe's pressure in the last quarter, over rho0 g H",
     "ke_decay_rate": "least-squares decay rate of the kinetic energy (U/L)",

@@ -504,14 +504,23 @@ def validation_figures(sweep, folder: Path) -> list[Path]:
         depth = cases[0][1]["probe_depth"].values  # (H − y) / H at each probe
         # p = ρ0 g (H − y): in these units p / (ρ0 g H) equals depth / H, the diagonal (it was
         # drawn as 1 − depth / H, mirrored; test_plots.py::test_hydrostatic_reference_is_the_diagonal).
-        ax.plot([0.0, 1.0], [0.0, 1.0], "k-", lw=1, label="exact: p = ρ₀ g (H − y)")
+        # Each model's own column at rest (pressure_exact) is drawn dashed in the case's colour.
+        ax.plot([0.0, 1.0], [0.0, 1.0], "k-", lw=1, label="incompressible: p = ρ₀ g (H − y)")
         markers = ["o", "s", "^", "D", "v", "P", "X"]
+        columns = 0
         for n, (label, c, style) in enumerate(cases):
             p = c["pressure_probe"].dropna("time", how="all")
             if p.sizes.get("time", 0) == 0:
                 continue
-            # ρ0 g(t) H at the last output (the probe's exact pressure over its depth / H).
-            ref = float(np.nanmax(c["pressure_exact"].sel(time=p["time"][-1]).values / depth))
+            # ρ0 g(t) H at the last output (the incompressible pressure over its depth / H; sweeps
+            # before pressure_incompressible stored that as pressure_exact).
+            last = p["time"][-1]
+            water = c["pressure_incompressible"] if "pressure_incompressible" in c else c["pressure_exact"]
+            ref = float(np.nanmax(water.sel(time=last).values / depth))
+            if "pressure_incompressible" in c:
+                ax.plot(c["pressure_exact"].sel(time=last).values / ref, depth, "--", lw=0.8,
+                        color=style["color"], label="_" if columns else "the model's column at rest")
+                columns += 1
             ax.plot(p.isel(time=-1).values / ref, depth, markers[n % len(markers)], ms=4, mfc="none",
                     color=style["color"], ls="", label=label)
         ax.set(xlim=(0, 1), ylim=(1, 0), xlabel="pressure p / (ρ₀ g H) (–)",

@@ -99,3 +99,29 @@ def pressure_np(rho, prm):
     else:
         p = prm.k_gas * (rho - prm.rho0)
     return np.maximum(p, 0.0) if prm.clamp_pressure else p
+
+
+def column_pressure_np(y, p_floor, g, prm):
+    """The pressure (Pa) at heights y (m) above the floor in a column of the EOS's fluid at rest
+    under gravity g (m/s²) whose floor carries p_floor (Pa): dp/dy = −ρ(p) g integrated up from
+    p(0) = p_floor. A column holding the mass of depth H at ρ0 has p_floor = ρ0 g H whatever its
+    compression; it is denser below, so at height y it is lighter above than ρ0 g (H − y):
+
+    tait:       φ = 1 + γ p / (c0² ρ0),  φ(y)^e = φ(0)^e − e γ g y / c0²,  e = 1 − 1/γ
+    ideal_gas:  p(y) + k ρ0 = (p_floor + k ρ0) exp(−g y / k)
+
+    (scenes/hydrostatic.py: wcsph's c0 = 10 √(2 g H) puts this 0.24 % of ρ0 g H under
+    ρ0 g (H − y) just below the surface.) Above the column's surface (p = 0 there) the pressure
+    is 0: no fluid, the atmosphere's gauge pressure.
+    """
+    y = np.asarray(y, dtype=float)
+    if prm.eos == TAIT:
+        e = 1.0 - 1.0 / prm.gamma
+        phi0 = 1.0 + prm.gamma * p_floor / (prm.c0**2 * prm.rho0)
+        phi_e = np.maximum(phi0**e - e * prm.gamma * g * y / prm.c0**2, 0.0)
+        p = prm.c0**2 * prm.rho0 / prm.gamma * (phi_e ** (1.0 / e) - 1.0)
+    else:
+        k = prm.k_gas
+        p = (p_floor + k * prm.rho0) * np.exp(-g * y / k) - k * prm.rho0
+    return np.maximum(p, 0.0)
+

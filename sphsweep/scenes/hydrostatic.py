@@ -1,4 +1,5 @@
-"""Hydrostatic tank: water at rest under gravity eased in from zero; pressure against ρ0 g (H − y).
+"""Hydrostatic tank: water at rest under gravity eased in from zero; pressure against the model's
+own hydrostatic column and against ρ0 g (H − y).
 
 About 10 s on 2 cores at the default 400 fluid particles (wcsph; 20 × 20), 1 min at 6,400.
 
@@ -8,13 +9,21 @@ deep high; times in √(L/g). Gravity is eased in over `ramp` by ½(sin((t/t_ram
 the run.
 
 Pressure is measured by SPH interpolation (Shepard-normalised, diagnostics.sph_interpolate) at
-probes on the tank's centre line at depths 0.1 H … 0.9 H, never from raw particle values, and
-compared with ρ0 g(t) (H − y), where g(t) is the eased gravity and H the initial depth (the column's
-weight is ρ0 g H whatever its compression). Error measures (diagnostics.nc):
-`pressure_probe`, `pressure_exact` (probe_depth), `hydrostatic_error_max` and `_mean` over the
-probes relative to ρ0 g H at each output; summary attributes over the last quarter of the run
-(after the ramp, the water at rest): `hydrostatic_error_max` and `_mean` of the pressure averaged
-over that window (the accuracy target's measure; see `summarize` for why averaged),
+probes on the tank's centre line at depths 0.1 H … 0.9 H below the initial surface, never from raw
+particle values, and compared with the exact solution of the model's own equations: the column at
+rest of its fluid (eos.column_pressure_np: dp/dy = −ρ(p) g(t) from the column's weight at the
+floor, ρ0 g(t) H for wcsph whatever its compression; g(t) the eased gravity, H the initial depth). A weakly
+compressible column is denser below, so it sits lower than ρ0 g (H − y) says: for wcsph
+(c0 = 10 √(2 g H), Tait γ = 7) by 0.05–0.24 % of ρ0 g H from the deepest probe to the highest,
+about what its discretisation error is at 40 × 40; `paper`'s soft ideal gas, by tens of per cent.
+The incompressible pressure ρ0 g(t) (H − y), water's, is reported beside it.
+
+Error measures (diagnostics.nc): `pressure_probe`, `pressure_exact` (the model's column),
+`pressure_incompressible` (probe_depth), `hydrostatic_error_max` and `_mean` over the probes
+relative to ρ0 g H at each output; summary attributes over the last quarter of the run (after the
+ramp, the water at rest): `hydrostatic_error_max` and `_mean` of the pressure averaged over that
+window (the accuracy target's measure; see `summarize` for why averaged),
+`hydrostatic_error_incompressible_max` (the same against ρ0 g (H − y)),
 `hydrostatic_error_instant_max` (the largest instantaneous error in it) and `hydrostatic_ringing`
 (the largest standard deviation of a probe's pressure in it, over ρ0 g H).
 """
@@ -26,8 +35,10 @@ from typing import Optional
 import numpy as np
 
 from ..checks import ConfigError, at_least, positive
+from ..core.eos import column_pressure_np
 from ..core.integrators import gravity_at
 from ..core.models import Model
+from ..core.state import FLUID
 from ..diagnostics import sph_interpolate
 from .base import MAX_TANK, Case, estimated_spacing, lattice, size_estimate, spacing_for, tank_case
 
@@ -76,6 +87,10 @@ def build(model: Model, mu: float, p: HydrostaticParameters) -> Case:
         info=dict(depth=H, ramp_time=p.ramp * ts),
     )
     case.params = case.params._replace(ramp_time=p.ramp * ts)
+    # The fluid's mass per unit floor area (kg/m², per m of depth in 2D): the floor carries its
+    # weight. ρ0 H for wcsph; paper's masses (Müller's) make it 0.7 % more at 20 × 20.
+    fl = case.particles.kind == FLUID
+    case.info["column_mass"] = float(case.particles.mass[fl].sum()) / W
     probes = np.stack([np.full(PROBE_DEPTHS.size, 0.5 * W), H * (1.0 - PROBE_DEPTHS)], 1)
     case.coords = {"probe_depth": (PROBE_DEPTHS, "probe depth below the initial surface over H", "1")}
     case.measure = lambda solver, c, out: measure(solver, c, probes)
@@ -88,9 +103,11 @@ def measure(solver, case: Case, probes: np.ndarray) -> dict:
     H, rho0, g = case.info["depth"], case.info["rho0"], case.info["g"]
     p = sph_interpolate(st, probes, st.p, case.params.h)
     # |g(t)|: the eased gravity the solver applies.
-    exact = rho0 * math.hypot(*gravity_at(case.params, solver.t)) * (H - probes[:, 1])
+    gt = math.hypot(*gravity_at(case.params, solver.t))
+    exact = column_pressure_np(probes[:, 1], case.info["column_mass"] * gt, gt, case.params)
+    incompressible = rho0 * gt * (H - probes[:, 1])
     err = np.abs(p - exact) / (rho0 * g * H)
-    return dict(pressure_probe=p, pressure_exact=exact,
+    return dict(pressure_probe=p, pressure_exact=exact, pressure_incompressible=incompressible,
                 hydrostatic_error_max=float(np.nanmax(err)) if np.isfinite(err).any() else math.nan,
                 hydrostatic_error_mean=float(np.nanmean(err)) if np.isfinite(err).any() else math.nan)
 
@@ -114,9 +131,12 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
     ref = case.info["rho0"] * case.info["g"] * case.info["depth"]
     p = np.array([r["pressure_probe"] for r in records])[late]
     e = np.array([r["pressure_exact"] for r in records])[late]
+    w = np.array([r["pressure_incompressible"] for r in records])[late]
     avg = np.abs(np.nanmean(p, 0) - np.nanmean(e, 0)) / ref
+    avg_w = np.abs(np.nanmean(p, 0) - np.nanmean(w, 0)) / ref
     inst = np.array([r["hydrostatic_error_max"] for r in records])[late]
     return dict(hydrostatic_error_max=float(np.nanmax(avg)), hydrostatic_error_mean=float(np.nanmean(avg)),
+                hydrostatic_error_incompressible_max=float(np.nanmax(avg_w)),
                 hydrostatic_error_instant_max=float(np.nanmax(inst)),
                 hydrostatic_ringing=float(np.nanmax(np.nanstd(p, 0)) / ref),
                 error=float(np.nanmax(avg)), error_name="hydrostatic_error_max")

@@ -1,9 +1,9 @@
-"""Equations of state: values, inverse, clamp."""
+"""Equations of state: values, inverse, clamp, the column at rest."""
 
 import numpy as np
 import pytest
 
-from sphsweep.core.eos import density, pressure, pressure_np, sound_speed_at
+from sphsweep.core.eos import column_pressure_np, density, density_np, pressure, pressure_np, sound_speed_at
 from sphsweep.core.models import get_model, params
 from sphsweep.core.state import Domain
 
@@ -58,3 +58,43 @@ def test_clamp_removes_tension():
     assert pressure(990.0, p) == 0.0
     np.testing.assert_array_equal(pressure_np([990.0, 1000.0], p), [0.0, 0.0])
     assert pressure_np([1010.0], p)[0] == pytest.approx(pressure(1010.0, p))
+
+
+@pytest.mark.parametrize("model, c0_factor", [("wcsph", 10.0), ("wcsph", 3.0), ("paper", None)])
+def test_column_at_rest_is_the_integrated_eos(model, c0_factor):
+    # The closed forms against their brute-force twin: dp/dy = −ρ(p) g by RK4 in 4,000 steps
+    # (error ~1e-13 of ρ0 g H); and the column they give holds the mass that set its floor's
+    # pressure (trapezoid over 4,000 intervals: ~1e-7). c0_factor 3 compresses Tait's fluid by
+    # ~5 % at the floor, the ideal gas (paper, k = 0.005) by several-fold: both regimes.
+    kw = dict(clamp_pressure=False) | (dict(c0_factor=c0_factor) if c0_factor else {})
+    p = prm(model, **kw)
+    g, H = 9.81 if model == "wcsph" else 0.00981, 0.5
+    p_floor = p.rho0 * g * H
+    y = np.linspace(0.0, H, 4001)
+    exact = column_pressure_np(y, p_floor, g, p)
+    ode = np.empty_like(y)
+    ode[0] = p_floor
+    dy = y[1] - y[0]
+    f = lambda q: -g * density_np(q, p)  # noqa: E731
+    for i in range(y.size - 1):
+        k1 = f(ode[i])
+        k2 = f(ode[i] + 0.5 * dy * k1)
+        k3 = f(ode[i] + 0.5 * dy * k2)
+        k4 = f(ode[i] + dy * k3)
+        ode[i + 1] = ode[i] + dy / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    assert np.abs(exact - np.maximum(ode, 0.0)).max() < 1e-10 * p_floor
+    # The surface: where p reaches 0, below H (the fluid is compressed), and 0 above it; the mass
+    # under it, ρ0 H.
+    wet = exact > 0
+    assert not wet.all() and (exact[~wet] == 0).all() and (np.diff(wet.astype(int)) <= 0).all()
+    lo, hi = 0.0, H  # the surface by bisection on p > 0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if column_pressure_np(mid, p_floor, g, p) > 0 else (lo, mid)
+    top = lo
+    assert top < H
+    ys = np.linspace(0.0, top, 4001)
+    mass = np.trapezoid(density_np(column_pressure_np(ys, p_floor, g, p), p), ys)
+    assert mass == pytest.approx(p.rho0 * H, rel=1e-6)
+    # And it is not the incompressible column: lower everywhere above the floor, below H.
+    assert (exact[1:-1] < p_floor * (1 - y[1:-1] / H)).all()

@@ -258,10 +258,13 @@ def test_every_sweep_axis_is_labelled_with_units(tmp_path, figures):
 def hydrostatic_sweep(folder, p_over_ref: np.ndarray) -> xr.Dataset:
     """A hydrostatic case whose probes read p_over_ref × ρ0 g H at the end."""
     depth = np.array([0.1, 0.3, 0.5, 0.7, 0.9])
-    exact = 1000 * 9.81 * 0.5 * depth  # ρ0 g (H − y), Pa
+    water = 1000 * 9.81 * 0.5 * depth  # ρ0 g (H − y), Pa
+    # The model's own column: a compressible one sits lower, by 1 % of ρ0 g H at the surface here.
+    exact = water - 0.01 * 1000 * 9.81 * 0.5 * (1 - depth)
     probe = p_over_ref * 1000 * 9.81 * 0.5  # Pa
     ds = xr.Dataset({"pressure_probe": (("time", "probe_depth"), np.tile(probe, (3, 1))),
                      "pressure_exact": (("time", "probe_depth"), np.tile(exact, (3, 1))),
+                     "pressure_incompressible": (("time", "probe_depth"), np.tile(water, (3, 1))),
                      "kinetic_energy": ("time", np.ones(3))},
                     coords={"time": [0.0, 0.5, 1.0], "probe_depth": depth}, attrs={"status": "completed"})
     return gathered(folder, {(("scenario", "hydrostatic"), ("viscosity", 0.25), ("model", "wcsph")): ds})
@@ -275,8 +278,11 @@ def test_hydrostatic_reference_is_the_diagonal(tmp_path, figures):
     made = plots.validation_figures(hydrostatic_sweep(tmp_path / "cases", depth), tmp_path)
     assert [p.name for p in made] == ["validation_hydrostatic.png"]
     ax = figures["validation_hydrostatic.png"].axes[0]
-    exact, probes = ax.lines[0], ax.lines[1]
-    assert exact.get_label().startswith("exact")
+    exact, column, probes = ax.lines[0], ax.lines[1], ax.lines[2]
+    assert exact.get_label().startswith("incompressible")
+    # The model's own column at rest, dashed, scaled by ρ0 g H like the probes.
+    np.testing.assert_allclose(column.get_xdata(), depth - 0.01 * (1 - depth))
+    assert column.get_linestyle() == "--"
     np.testing.assert_allclose(probes.get_xdata(), depth)
     # Every probe on the exact line: x = y along it.
     np.testing.assert_allclose(np.interp(probes.get_ydata(), exact.get_ydata(), exact.get_xdata()),

@@ -41,8 +41,9 @@ def run(scene, model="wcsph", mu=None, model_changes=None, **kw):
 
 def test_hydrostatic_small():
     # 10 × 10 particles, gravity eased in over 0.5 √(L/g): the gauge pressure (averaged over the
-    # last quarter) within 2.8 % of ρ0 g H (measured 2.78 %; 1.14 % and 1.12 % at 20 × 20 and 40 × 40, the
-    # ladder). 4 % fails a gradient normalisation as poor as spiky's (5–8 %). It does not fail a
+    # last quarter) against the model's own column at rest within 2.9 % of ρ0 g H (measured
+    # 2.84 %, mean 1.35 %; 2.60 % against ρ0 g (H − y); the ladder's 20 × 20 and 40 × 40: 0.57 %
+    # and 0.67 %). 4 % fails a gradient normalisation as poor as spiky's (5–8 %). It does not fail a
     # lost wall correction (Adami's hydrostatic term dropped from the wall pressure: 3.0 %,
     # measured): the fluid's pressure is set by the weight above it, whatever holds it up;
     # test_solver.py::test_column_at_rest_stays_at_rest and tests/regression catch that one.
@@ -126,9 +127,12 @@ def test_martin_moyce_5000():
 
 @pytest.mark.validation
 def test_hydrostatic_1600():
-    # 40 × 40: measured 1.12 % (target 1 %); 1.5 % holds it.
+    # 40 × 40 against the model's own column at rest: measured 0.668 % (target 1 %; issue 15's
+    # 0.5 %), 0.579 % against ρ0 g (H − y); 0.75 % holds it with the scatter of a step change
+    # (0.47–0.61 % against ρ0 g (H − y) over CFL 0.125–0.625, docs/stability.md).
     case, recs, s = run("hydrostatic", n_particles=1600)
-    assert s["hydrostatic_error_max"] < 0.015
+    assert s["hydrostatic_error_max"] < 0.0075
+    assert s["hydrostatic_error_incompressible_max"] < 0.0075
 
 
 @pytest.mark.validation
