@@ -21,6 +21,7 @@ clamp_pressure: false
 wall_repulsion: 0.0
 av_alpha: 0.0
 delta: 0.0
+delta_hydrostatic: false
 shifting: 0.0
 operators: standard
 no_slip: true

@@ -64,6 +64,14 @@ def sound_speed(prm):
 
 
 @jit
+def sound_speed_sq(rho, prm):
+    """c² = dp/dρ at density ρ (m²/s²): Tait's c0² (ρ/ρ0)^(γ−1), the ideal gas's k."""
+    if prm.eos == TAIT:
+        return prm.c0 * prm.c0 * (rho / prm.rho0) ** (prm.gamma - 1.0)
+    return prm.k_gas
+
+
+@jit
 def sound_speed_at(compression, prm):
     """The largest sound speed of the EOS in fluid compressed by up to `compression` = max (ρ − ρ0)/ρ0
     (m/s): Tait's c = √(dp/dρ) = c0 (ρ/ρ0)^((γ−1)/2), the ideal gas's √k (tension, ρ < ρ0, is

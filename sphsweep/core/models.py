@@ -66,6 +66,10 @@ class Model:
     wall_repulsion: float = 0.1
     av_alpha: float = 0.02  # Monaghan 1992 artificial viscosity, against impact splashes
     delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
+    # δ-SPH without the hydrostatic density difference (Fourtakis et al. 2019; terms/density_diffusion.py):
+    # Molteni & Colagrossi's term diffuses the column's own density gradient where a kernel support is
+    # cut (the floor, the surface), so a tank at rest loses pressure at its floor over time.
+    delta_hydrostatic: bool = False
     # Particle shifting's A in D = A ĥ |v|max dt (2 is δ+-SPH's, Sun et al. 2017; terms/shifting.py).
     # On, since the ladders (docs/accuracy.md, "Particle shifting on by default") improve with it on
     # every scene but Poiseuille (+1.6 % at 40 across): hydrostatic 1.19 → 0.61 % at 20 × 20,
@@ -220,6 +224,7 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         av_alpha=model.av_alpha,
         wall_repulsion=model.wall_repulsion,
         delta=model.delta,
+        delta_hydrostatic=1.0 if model.delta_hydrostatic else 0.0,
         shifting=model.shifting,
         operators=code(OPERATORS, "operators", model.operators),
         forcing=int(forcing[0]), forcing_u=float(forcing[1]), forcing_p=float(forcing[2]),

@@ -64,6 +64,7 @@ class Params(NamedTuple):
     wall_repulsion: float  # short-range wall contact force, K / c0² (0 skips it)
     av_alpha: float  # Monaghan artificial viscosity α (0 skips it)
     delta: float  # δ-SPH density diffusion coefficient (continuity form only; 0 skips it)
+    delta_hydrostatic: float  # 1: δ-SPH less the hydrostatic density difference (terms/density_diffusion.py); 0: without
     operators: int  # OPERATORS code
     forcing: int  # terms/forcing.py FORCINGS code: a manufactured solution's source (0: none)
     forcing_u: float  # its velocity scale U (m/s)

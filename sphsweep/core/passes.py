@@ -43,6 +43,9 @@ _muller_viscosity = viscosity.muller
 _repulsion = wall_contact.repulsion
 _divergence = continuity.divergence
 _diffusion = density_diffusion.molteni_colagrossi
+_hydrostatic_factor = density_diffusion.hydrostatic_factor
+# PairSwitches.diffusion: δ-SPH less the hydrostatic density difference.
+DIFFUSION_HYDROSTATIC = 2
 _concentration_gradient = shifting.concentration_gradient
 _moment = correction.moment
 _pressure_difference = correction.pressure_difference
@@ -60,7 +63,9 @@ class PairSwitches(NamedTuple):
     av: bool  # artificial viscosity
     rep: bool  # wall contact force
     continuity: bool  # dρ/dt by the continuity equation
-    diffusion: bool  # δ-SPH in that rate
+    # δ-SPH in that rate: 0 none, 1 Molteni & Colagrossi's, 2 less the hydrostatic density difference
+    # (DIFFUSION_HYDROSTATIC, model.delta_hydrostatic; terms/density_diffusion.py)
+    diffusion: int
     periodic: bool  # any periodic axis: minimum-image separations
     wendland: bool  # kernel shape: Wendland C2, else Müller's spiky
     shifting: bool  # ∇C and the free-surface test of particle shifting (with accelerations only)
@@ -121,8 +126,10 @@ def pair_pass(sw: PairSwitches):
 
     With sw.accelerations (the force pass) it sets a (N, 2) (m/s²) and nnb (N,) of the fluid in the
     grid, gx, gy (m/s²) being the body force added to a (the report's scheme adds gravity elsewhere
-    and passes 0); with sw.continuity, drho (N,) (kg/m³/s). Coincident particles (r = 0) exert no
-    force on each other (∇W is 0 there).
+    and passes 0); with sw.continuity, drho (N,) (kg/m³/s), where gx, gy is also the gravity whose
+    hydrostatic density difference δ-SPH leaves alone with model.delta_hydrostatic (the rate pass,
+    which sets no a, is passed gravity for it). Coincident particles (r = 0) exert no force on each
+    other (∇W is 0 there).
 
     back (s): without accelerations, the fluid is taken at x − back · v (the force pass ignores it,
     and is called with 0). The `verlet` integrator's rate pass runs at the step's midpoint: x the drifted position, v the
@@ -132,6 +139,7 @@ def pair_pass(sw: PairSwitches):
     (h − r)³ gradient is under 10⁻⁴ of its peak.
     """
     accel, momentum, visc, av, rep, cont, diffusion, periodic, wendland, shift, corrected = sw
+    hydrostatic = diffusion == DIFFUSION_HYDROSTATIC
     morris = visc == VISC_MORRIS
     # The pressure gradient and the divergence corrected (else only Morris's Laplacian).
     grad_corr = corrected == CORRECTED_ALL
@@ -226,6 +234,11 @@ def pair_pass(sw: PairSwitches):
             vxi = vxs[k]
             vyi = vys[k]
             rhoi = rhs[k]
+            # δ-SPH less the hydrostatic density difference: ρ^H_ij = −hgx dx − hgy dy
+            # (terms/density_diffusion.py); 0 without model.delta_hydrostatic.
+            hf = _hydrostatic_factor(rhoi, prm) if hydrostatic else 0.0
+            hgx = hf * gx
+            hgy = hf * gy
             if accel:
                 irhoi = irs[k]
                 pi_ = pps[k]
@@ -372,7 +385,11 @@ def pair_pass(sw: PairSwitches):
                         if cont:
                             div += _divergence(vos_[kk], gw, vxc, vyc, dx, dy)
                             if diffusion:
-                                dif += _diffusion(fj, vos_[kk], rhoi, rhs_[kk], gw, r2, eta2, wendland)
+                                if hydrostatic:
+                                    rj = rhs_[kk] + hgx * dx + hgy * dy
+                                else:
+                                    rj = rhs_[kk]
+                                dif += _diffusion(fj, vos_[kk], rhoi, rj, gw, r2, eta2, wendland)
             full = True
             bulk = False
             ok = False

@@ -29,7 +29,7 @@ from .jit import jit, pjit
 from .neighbours import build_grid, build_wet_grid
 from .params import (BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS,
                      VISCOSITY_FORMS)
-from .passes import PairSwitches, density_summation, pair_pass
+from .passes import DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
 from .state import FLUID
 from .terms.forcing import fields as mms_fields
 from .terms.forcing import source_of as mms_source
@@ -54,7 +54,9 @@ def switches(prm) -> Switches:
     integrator = INTEGRATOR_NAMES[prm.integrator]
     continuity = prm.density_form == DENSITY_FORMS["continuity"]
     split = integrator == "verlet"
-    diffusion = continuity and prm.delta > 0.0
+    # δ-SPH: 0 off, 1 Molteni & Colagrossi's, 2 less its hydrostatic part (passes.PairSwitches).
+    diffusion = ((DIFFUSION_HYDROSTATIC if prm.delta_hydrostatic > 0.0 else 1)
+                 if continuity and prm.delta > 0.0 else 0)
     periodic = bool(prm.periodic_x or prm.periodic_y)
     wendland = prm.kernel_shape == KERNEL_SHAPES["wendland"]
     viscosity = int(prm.viscosity_form) if prm.mu > 0.0 else 0
@@ -73,7 +75,7 @@ def switches(prm) -> Switches:
             av=prm.av_alpha > 0.0,
             rep=prm.wall_repulsion > 0.0,
             continuity=continuity and not split,
-            diffusion=diffusion and not split,
+            diffusion=0 if split else diffusion,
             periodic=periodic,
             wendland=wendland,
             shifting=prm.shifting > 0.0,
@@ -81,7 +83,7 @@ def switches(prm) -> Switches:
         ),
         # Only what the rate pass computes is on, so that runs that differ in other terms share it.
         rate=PairSwitches(accelerations=False, momentum=False, viscosity=0, av=False, rep=False,
-                          continuity=True, diffusion=diffusion and split, periodic=periodic,
+                          continuity=True, diffusion=diffusion if split else 0, periodic=periodic,
                           wendland=wendland, shifting=False,
                           corrected=int(prm.operators == OPERATORS["corrected"])),
         forcing=int(prm.forcing),
@@ -147,7 +149,8 @@ def make_rhs(sw: Switches):
         if split:
             # The walls' densities are those of the last evaluation (they follow from the fluid's
             # pressure, which has not moved yet).
-            rate(pa, g, cell_start, order, cell_of, n_grid, prm, 0.0, 0.0, 0.5 * dt_rho)
+            # Gravity: δ-SPH's hydrostatic part (passes.pair_pass); the rate pass sets no a.
+            rate(pa, g, cell_start, order, cell_of, n_grid, prm, gx, gy, 0.5 * dt_rho)
             advance_density(pa.rho, pa.drho, pa.p, pa.kind, pa.active, dt_rho, prm)
         else:
             update_pressure(pa.rho, pa.p, pa.kind, pa.active, prm)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from sphsweep.core import terms
+from sphsweep.core.eos import column_pressure_np, density_np, pressure_np
 from sphsweep.core.kernels import get_kernel
 from sphsweep.core.models import get_model, params
 from sphsweep.core.neighbours import Grid, build_grid, make_grid, pairs_brute
@@ -124,9 +125,14 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     if sw.diffusion:
         dif = np.zeros(st.n)
         fluid_j = ~wall_j
+        # With model.delta_hydrostatic, less the density difference of fluid at rest under g:
+        # −(ρ_i / c_i²) g·x_ij, c_i² = dp/dρ at ρ_i (by the EOS's own numbers here).
+        eps = 1e-6 * prm.rho0
+        c2 = (pressure_np(rho_i + eps, prm) - pressure_np(rho_i - eps, prm)) / (2 * eps)
+        rho_h = -(rho_i / c2) * (xij @ np.asarray(g, float)) * prm.delta_hydrostatic
         np.add.at(dif, i[fluid_j], density_diffusion.molteni_colagrossi_np(
             m_j[fluid_j], rho_i[fluid_j], rho_j[fluid_j], xij[fluid_j], grad[fluid_j], prm.h,
-            exact=sw.wendland))
+            exact=sw.wendland, rho_h=rho_h[fluid_j]))
         drho += prm.delta * prm.h * prm.c0 * dif
     nnb = np.bincount(i, minlength=st.n)
     grad_c = None
@@ -167,6 +173,56 @@ SWITCHES = [
     # shifting (its ∇v corrected): one tuple, since each costs two compiles of the suite's time.
     PairSwitches(True, True, 2, True, True, True, True, False, True, True, 2),
 ]
+
+
+def test_delta_sph_less_its_hydrostatic_part_matches_its_twin():
+    """model.delta_hydrostatic in the rate pass (terms/density_diffusion.py) against the twin, with
+    gravity along a slant (both components) in the dam's tank with the flow under way."""
+    st, domain, prm = flowing("dam", 0.25)
+    prm = prm._replace(delta_hydrostatic=1.0, clamp_pressure=False)
+    sw = switches(prm).rate
+    assert sw.diffusion and sw.continuity
+    g = (3.0, -9.0)
+    _, want, _, _, _ = twin(st, domain, prm, sw, g=g)
+    _, plain, _, _, _ = twin(st, domain, prm._replace(delta_hydrostatic=0.0), sw, g=g)
+    got = compiled_pass(st, domain, prm, sw, g=g)
+    fl = st.fluid
+    np.testing.assert_allclose(got.drho[fl], want[fl], rtol=0, atol=1e-10 * np.abs(want[fl]).max())
+    # The correction is not nothing: it moves dρ/dt by more than the agreement's tolerance.
+    assert np.abs(want[fl] - plain[fl]).max() > 1e-4 * np.abs(want[fl]).max()
+
+
+@pytest.mark.parametrize("hydrostatic", [False, True])
+def test_delta_sph_leaves_a_column_at_rest_alone(hydrostatic):
+    """A tank at rest with the model's own hydrostatic density (eos.column_pressure_np): dρ/dt is
+    δ-SPH's alone (v = 0). Molteni & Colagrossi's term is a Laplacian of ρ: zero in a full support
+    for the column's (nearly) linear density, not where the support is cut, at the floor (walls
+    are no neighbours of δ-SPH) and the surface, where it pushes the column's density gradient
+    away; less the hydrostatic difference it is zero pair by pair to first order in x_ij."""
+    model = get_model("wcsph").with_(delta_hydrostatic=hydrostatic)
+    case = get_scene("hydrostatic").build(model, 0.25, n_particles=400)
+    st, prm = case.particles, case.params._replace(ramp_time=0.0)
+    fl = st.fluid
+    H, g = case.info["depth"], case.info["g"]
+    st.rho[fl] = density_np(column_pressure_np(st.x[fl, 1], case.info["column_mass"] * g, g, prm), prm)
+    st.v[:] = 0.0
+    sw = switches(prm).rate
+    got = compiled_pass(st, case.domain, prm, sw, g=(0.0, -g))
+    rate = np.abs(got.drho[fl]) / prm.rho0  # 1/s
+    # The scale: the column's density range over the time the term takes to act, δ c0 / h.
+    scale = (st.rho[fl].max() - st.rho[fl].min()) / prm.rho0 * prm.delta * prm.c0 / prm.h
+    y = st.x[fl, 1]
+    floor, surface = y < prm.h, y > y.max() - prm.h
+    bulk = ~floor & ~surface
+    # Measured at 20 × 20, over the scale: without the correction 0.298 (floor), 0.306 (surface),
+    # 0.00056 (between); with it at most 0.0004 anywhere (the second-order remainder).
+    if hydrostatic:
+        assert rate.max() < 2e-3 * scale, rate.max() / scale
+    else:
+        # The cut supports, at the floor and at the surface, move the column's density: the drift
+        # of a tank at rest; the full supports in between hardly.
+        assert rate[floor].max() > 0.05 * scale and rate[surface].max() > 0.05 * scale
+        assert rate[bulk].max() < 0.01 * rate[floor].max()
 
 
 @pytest.mark.parametrize("scene, mu", [("dam", 0.25), ("poiseuille", 300.0)])

@@ -125,6 +125,18 @@ def test_martin_moyce_5000():
     assert s["front_error_max"] < 0.19
 
 
+def test_a_tank_at_rest_stays_at_its_pressure_with_delta_hydrostatic():
+    # 20 × 20 for 4 and 16 √(L/g). Molteni & Colagrossi's δ-SPH (the default) lowers the floor's
+    # pressure without end: hydrostatic_error_max 0.57 % at 4, 3.5 % at 8, 7.7 % at 16 √(L/g)
+    # (measured; docs/accuracy.md "δ-SPH and the tank at rest"). Less its hydrostatic part
+    # (model.delta_hydrostatic) the column holds: 2.19 % and 2.55 % (the standard gradient's own
+    # error, steady). 1 point between the two fails the drift seven times over.
+    errors = [run("hydrostatic", n_particles=400, duration=d, model_changes=dict(delta_hydrostatic=True))[2]
+              ["hydrostatic_error_max"] for d in (4.0, 16.0)]
+    assert abs(errors[1] - errors[0]) < 0.01, errors
+    assert max(errors) < 0.03, errors
+
+
 @pytest.mark.validation
 def test_hydrostatic_1600():
     # 40 × 40 against the model's own column at rest: measured 0.668 % (target 1 %; issue 15's

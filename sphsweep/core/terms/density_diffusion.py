@@ -1,14 +1,26 @@
 """δ-SPH density diffusion (Molteni & Colagrossi 2009), added to the continuity equation (kg/m³/s).
 
-    dρ_i/dt += δ h c0 Σ_j (m_j/ρ_j) ψ_ij·∇W_ij,    ψ_ij = 2 (ρ_j − ρ_i) x_ji / r²
+    dρ_i/dt += δ h c0 Σ_j (m_j/ρ_j) ψ_ij·∇W_ij,    ψ_ij = 2 (ρ_j − ρ_i − ρ^H_ij) x_ji / r²
 
 over fluid neighbours only. With Wendland's kernel x·∇W/r² = gw is finite at r → 0 and the exact
 form is used; with Müller's spiky, whose ∇W/r is singular there, r² + 0.01 ĥ² (ĥ = h/2). Notes:
 δ = 0.1 is the usual value; 0 skips the term. It damps the acoustic noise of the continuity form.
+
+ρ^H_ij (model.delta_hydrostatic; 0 without it): the density difference ρ_j − ρ_i of fluid at rest
+under gravity g, −ρ_i (g·x_ij) / c_i² to first order in x_ij = x_i − x_j (dρ = dp / c², dp =
+−ρ g·x_ij), c_i the EOS's sound speed at ρ_i (Tait: c0 (ρ_i/ρ0)^((γ−1)/2); ideal gas: √k). Why:
+Molteni & Colagrossi's ψ is a Laplacian of ρ, zero for the column's linear density in a full
+support but not where the support is cut (the floor, whose walls are no neighbours here, and the
+surface), so it diffuses the hydrostatic gradient away and a tank at rest loses pressure at its
+floor over time (hydrostatic tank, 20 × 20, 16 √(L/g): 7.7 % of ρ0 g H at the deepest probe;
+0.1 → 0 makes it 2.1 %). Subtracting the hydrostatic part (Fourtakis, Stansby, Rogers & Lind
+2019, who take it relative to ρ0 at zero pressure; here relative to particle i's own state) leaves
+ψ_ij = 0 pair by pair in a column at rest, wherever the support is cut.
 """
 
 import numpy as np
 
+from ..eos import sound_speed_sq
 from ..jit import jit
 
 
@@ -21,10 +33,21 @@ def molteni_colagrossi(fj, vol, rhoi, rhoj, gw, r2, eta2, wendland):
     return fj * vol * (-2.0 * (rhoj - rhoi) / (r2 + eta2)) * gw * r2
 
 
-def molteni_colagrossi_np(mj, rhoi, rhoj, xij, grad, h, exact):
-    """The twin over pairs (P,), before δ h c0; exact: the /r² form (Wendland), else r² + 0.01 ĥ²."""
+@jit(inline="always")
+def hydrostatic_factor(rhoi, prm):
+    """ρ_i / c_i² (s²/m²): ρ^H_ij = −(ρ_i / c_i²) (g·x_ij) (module docstring); 0 without
+    model.delta_hydrostatic."""
+    if prm.delta_hydrostatic <= 0.0:
+        return 0.0
+    c2 = sound_speed_sq(rhoi, prm)
+    return rhoi / c2
+
+
+def molteni_colagrossi_np(mj, rhoi, rhoj, xij, grad, h, exact, rho_h=0.0):
+    """The twin over pairs (P,), before δ h c0; exact: the /r² form (Wendland), else r² + 0.01 ĥ²;
+    rho_h: ρ^H_ij (P,) or 0."""
     hs = 0.5 * h
     r2 = np.einsum("pk,pk->p", xij, xij)
     denom = r2 if exact else r2 + 0.01 * hs * hs
-    psi = 2 * (rhoj - rhoi)[:, None] * (-xij) / denom[:, None]
+    psi = 2 * (rhoj - rhoi - rho_h)[:, None] * (-xij) / denom[:, None]
     return mj / rhoj * np.einsum("pk,pk->p", psi, grad)
