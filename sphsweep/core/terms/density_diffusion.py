@@ -35,12 +35,9 @@ def molteni_colagrossi(fj, vol, rhoi, rhoj, gw, r2, eta2, wendland):
 
 @jit(inline="always")
 def hydrostatic_factor(rhoi, prm):
-    """ρ_i / c_i² (s²/m²): ρ^H_ij = −(ρ_i / c_i²) (g·x_ij) (module docstring); 0 without
-    model.delta_hydrostatic."""
-    if prm.delta_hydrostatic <= 0.0:
-        return 0.0
-    c2 = sound_speed_sq(rhoi, prm)
-    return rhoi / c2
+    """ρ_i / c_i² (s²/m²): ρ^H_ij = −(ρ_i / c_i²) (g·x_ij) (module docstring). The pass calls it
+    only when compiled with model.delta_hydrostatic (passes.DIFFUSION_HYDROSTATIC)."""
+    return rhoi / sound_speed_sq(rhoi, prm)
 
 
 def molteni_colagrossi_np(mj, rhoi, rhoj, xij, grad, h, exact, rho_h=0.0):
