@@ -26,7 +26,7 @@ clamp_pressure: false       # true: no negative pressure (off: models.py, why)
 wall_repulsion: 0.1         # wall contact force K / c0^2
 av_alpha: 0.02              # Monaghan artificial viscosity alpha
 delta: 0.1                  # delta-SPH density diffusion
-delta_hydrostatic: false    # true: delta-SPH leaves the hydrostatic density difference alone (Fourtakis 2019); terms/density_diffusion.py
+delta_hydrostatic: true     # delta-SPH leaves the hydrostatic density difference alone (Fourtakis 2019); terms/density_diffusion.py
 shifting: 2.0               # particle shifting A (delta+-SPH's 2; 0 = off; terms/shifting.py)
 operators: standard         # standard | corrected (bulk pressure gradient, divergence, Laplacian) | laplacian (the Laplacian alone); terms/correction.py
 no_slip: true               # wall particles carry the mirrored velocity

@@ -68,8 +68,12 @@ class Model:
     delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
     # δ-SPH without the hydrostatic density difference (Fourtakis et al. 2019; terms/density_diffusion.py):
     # Molteni & Colagrossi's term diffuses the column's own density gradient where a kernel support is
-    # cut (the floor, the surface), so a tank at rest loses pressure at its floor over time.
-    delta_hydrostatic: bool = False
+    # cut (the floor, the surface), so a tank at rest loses pressure at its floor without end
+    # (20 × 20: 0.57 % off its column at 4 √(L/g), 3.5 % at 8, 7.7 % at 16; with this, 2.2–2.6 %,
+    # steady). On, since the stability map holds 108 of 108 cells with 150 backstop catches against
+    # 1,100, Fig. 1's bulk density error is unchanged and it costs 3–4 % per particle-step
+    # (docs/accuracy.md, "δ-SPH and the tank at rest").
+    delta_hydrostatic: bool = True
     # Particle shifting's A in D = A ĥ |v|max dt (2 is δ+-SPH's, Sun et al. 2017; terms/shifting.py).
     # On, since the ladders (docs/accuracy.md, "Particle shifting on by default") improve with it on
     # every scene but Poiseuille (+1.6 % at 40 across): hydrostatic 1.19 → 0.61 % at 20 × 20,
@@ -143,6 +147,7 @@ MODELS: dict[str, Model] = {
         av_alpha=0.0,
         wall_repulsion=0.0,
         delta=0.0,
+        delta_hydrostatic=False,  # no δ-SPH
         shifting=0.0,  # the report moves particles only by their velocity
         wall_damp=0.09,  # Table 1
         floor_damp=0.05,  # Table 1

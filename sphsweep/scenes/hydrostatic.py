@@ -1,7 +1,7 @@
 """Hydrostatic tank: water at rest under gravity eased in from zero; pressure against the model's
 own hydrostatic column and against ρ0 g (H − y).
 
-About 10 s on 2 cores at the default 400 fluid particles (wcsph; 20 × 20), 1 min at 6,400.
+About 3 s on 2 cores at the default 400 fluid particles (wcsph; 20 × 20, compiled), 2 min at 6,400.
 
 Geometry in units of L: a tank `tank_width` wide holding water `depth` deep (both 0.5), walls 1.5
 deep high; times in √(L/g). Gravity is eased in over `ramp` by ½(sin((t/t_ramp − ½)π) + 1)
@@ -24,8 +24,10 @@ relative to ρ0 g H at each output; summary attributes over the last quarter of 
 ramp, the water at rest): `hydrostatic_error_max` and `_mean` of the pressure averaged over that
 window (the accuracy target's measure; see `summarize` for why averaged),
 `hydrostatic_error_incompressible_max` (the same against ρ0 g (H − y)),
-`hydrostatic_error_instant_max` (the largest instantaneous error in it) and `hydrostatic_ringing`
-(the largest standard deviation of a probe's pressure in it, over ρ0 g H).
+`hydrostatic_error_instant_max` (the largest instantaneous error in it), `hydrostatic_ringing`
+(the largest standard deviation of a probe's pressure in it, over ρ0 g H) and `hydrostatic_drift`
+(the trend of the probes' mean error once settled, per √(L/g): a measure a transient cannot pass;
+see `drift`).
 """
 
 import math
@@ -53,7 +55,9 @@ class HydrostaticParameters:
     depth: float = 0.5  # water depth H / L
     tank_width: float = 0.5  # / L
     ramp: float = 1.0  # gravity eased in from zero over this time / √(L/g)
-    duration: float = 4.0  # / √(L/g)
+    # / √(L/g). 8, so the last quarter, where the error is measured, is settled: at 4 the water
+    # was still settling from the ramp (errors moving 0.2–0.4 % of ρ0 g H per √(L/g); measured).
+    duration: float = 8.0
     output_every: float = 0.05  # / √(L/g)
 
     def check(self) -> None:
@@ -117,9 +121,9 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
     largest instantaneous error in that window.
 
     The average is the hydrostatic pressure a gauge reads: a weakly compressible column keeps
-    ringing with acoustic modes of period ~4H/c0 (0.064 s at the defaults; the window holds five)
+    ringing with acoustic modes of period ~4H/c0 (0.064 s at the defaults; the window holds ten)
     that δ-SPH and the artificial viscosity damp the more slowly the finer the resolution (at
-    1,600 particles their amplitude is still ~2 % of ρ0 g H at the end; measured). They are the
+    1,600 particles their amplitude was still ~2 % of ρ0 g H at 4 √(L/g); measured). They are the
     model's artificial compressibility, not its hydrostatics, and are reported apart.
     """
     t = np.asarray(times)
@@ -139,7 +143,33 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
                 hydrostatic_error_incompressible_max=float(np.nanmax(avg_w)),
                 hydrostatic_error_instant_max=float(np.nanmax(inst)),
                 hydrostatic_ringing=float(np.nanmax(np.nanstd(p, 0)) / ref),
+                hydrostatic_drift=drift(t, records, case),
                 error=float(np.nanmax(avg)), error_name="hydrostatic_error_max")
+
+
+def drift(t: np.ndarray, records: list[dict], case: Case) -> float:
+    """How far the column's pressure still moves once settled: for each probe, the change of its
+    error (p − p_exact)/(ρ0 g H) from the third quarter of the run to the last (each averaged
+    over its quarter, the ringing with it), over the time between the quarters' middles in
+    √(L/g); the probe that moves most, signed (1 per √(L/g); NaN if a quarter lies in the ramp).
+
+    An error measured at one time can be met by a transient: Molteni & Colagrossi's δ-SPH
+    lowers a tank's floor pressure without end, its error passing through zero near 4 √(L/g)
+    (docs/accuracy.md, "δ-SPH and the tank at rest"). A column at rest reads |drift| much less
+    than its error per √(L/g).
+    """
+    ramp, end = case.params.ramp_time, case.end_time
+    third = (t >= 0.5 * end) & (t < 0.75 * end) & (t >= ramp)
+    last = (t >= 0.75 * end) & (t >= ramp)
+    if third.sum() < 2 or last.sum() < 2:
+        return math.nan
+    ref = case.info["rho0"] * case.info["g"] * case.info["depth"]
+    e = np.array([r["pressure_probe"] - r["pressure_exact"] for r in records]) / ref
+    change = np.nanmean(e[last], 0) - np.nanmean(e[third], 0)
+    if not np.isfinite(change).any():
+        return math.nan
+    span = (t[last].mean() - t[third].mean()) / case.info["time_scale"]
+    return float(change[np.nanargmax(np.abs(change))] / span)
 
 
 def size(model: Model, p: HydrostaticParameters) -> dict:

@@ -13,7 +13,7 @@ from sphsweep.core.kernels import get_kernel
 from sphsweep.core.models import get_model, params
 from sphsweep.core.neighbours import Grid, build_grid, make_grid, pairs_brute
 from sphsweep.core.params import KERNEL_SHAPES
-from sphsweep.core.passes import PairSwitches, density_summation, pair_pass
+from sphsweep.core.passes import DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
 from sphsweep.core.rhs import switches
 from sphsweep.core.solver import Solver
 from sphsweep.core.state import FLUID, Domain, Particles
@@ -125,11 +125,11 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     if sw.diffusion:
         dif = np.zeros(st.n)
         fluid_j = ~wall_j
-        # With model.delta_hydrostatic, less the density difference of fluid at rest under g:
-        # −(ρ_i / c_i²) g·x_ij, c_i² = dp/dρ at ρ_i (by the EOS's own numbers here).
+        # Compiled with model.delta_hydrostatic (diffusion 2), less the density difference of
+        # fluid at rest under g: −(ρ_i / c_i²) g·x_ij, c_i² = dp/dρ at ρ_i (the EOS's own numbers).
         eps = 1e-6 * prm.rho0
         c2 = (pressure_np(rho_i + eps, prm) - pressure_np(rho_i - eps, prm)) / (2 * eps)
-        rho_h = -(rho_i / c2) * (xij @ np.asarray(g, float)) * prm.delta_hydrostatic
+        rho_h = -(rho_i / c2) * (xij @ np.asarray(g, float)) * (sw.diffusion == DIFFUSION_HYDROSTATIC)
         np.add.at(dif, i[fluid_j], density_diffusion.molteni_colagrossi_np(
             m_j[fluid_j], rho_i[fluid_j], rho_j[fluid_j], xij[fluid_j], grad[fluid_j], prm.h,
             exact=sw.wendland, rho_h=rho_h[fluid_j]))
@@ -184,7 +184,7 @@ def test_delta_sph_less_its_hydrostatic_part_matches_its_twin():
     assert sw.diffusion and sw.continuity
     g = (3.0, -9.0)
     _, want, _, _, _ = twin(st, domain, prm, sw, g=g)
-    _, plain, _, _, _ = twin(st, domain, prm._replace(delta_hydrostatic=0.0), sw, g=g)
+    _, plain, _, _, _ = twin(st, domain, prm._replace(delta_hydrostatic=0.0), sw._replace(diffusion=1), g=g)
     got = compiled_pass(st, domain, prm, sw, g=g)
     fl = st.fluid
     np.testing.assert_allclose(got.drho[fl], want[fl], rtol=0, atol=1e-10 * np.abs(want[fl]).max())

@@ -40,15 +40,16 @@ def run(scene, model="wcsph", mu=None, model_changes=None, **kw):
 # ---------------------------------------------------------------- fast versions (default run)
 
 def test_hydrostatic_small():
-    # 10 × 10 particles, gravity eased in over 0.5 √(L/g): the gauge pressure (averaged over the
-    # last quarter) against the model's own column at rest within 2.9 % of ρ0 g H (measured
-    # 2.84 %, mean 1.35 %; 2.60 % against ρ0 g (H − y); the ladder's 20 × 20 and 40 × 40: 0.57 %
-    # and 0.67 %). 4 % fails a gradient normalisation as poor as spiky's (5–8 %). It does not fail a
-    # lost wall correction (Adami's hydrostatic term dropped from the wall pressure: 3.0 %,
-    # measured): the fluid's pressure is set by the weight above it, whatever holds it up;
-    # test_solver.py::test_column_at_rest_stays_at_rest and tests/regression catch that one.
-    case, recs, s = run("hydrostatic", n_particles=100, ramp=0.5, duration=2.0)
-    assert s["hydrostatic_error_max"] < 0.04
+    # 10 × 10 particles, gravity eased in over 0.5 √(L/g), to 4 √(L/g): the gauge pressure
+    # (averaged over the last quarter) against the model's own column at rest within 3 % of
+    # ρ0 g H (measured 2.35 %, mean 1.61 %; 2.28 % against ρ0 g (H − y); the ladder's 20 × 20 and
+    # 40 × 40 at 8 √(L/g): 2.02 % and 2.00 %, the standard gradient's lattice error). 3 % fails a
+    # gradient normalisation as poor as spiky's (5–8 %). It does not fail a lost wall correction
+    # (Adami's hydrostatic term dropped from the wall pressure: 3.0 %, measured before
+    # model.delta_hydrostatic): the fluid's pressure is set by the weight above it, whatever holds
+    # it up; test_solver.py::test_column_at_rest_stays_at_rest and tests/regression catch that one.
+    case, recs, s = run("hydrostatic", n_particles=100, ramp=0.5, duration=4.0)
+    assert s["hydrostatic_error_max"] < 0.03
     assert s["hydrostatic_error_mean"] < 0.02
     # The pressure grows with depth: the probes read a monotone profile.
     p = recs[-1]["pressure_probe"]
@@ -125,26 +126,38 @@ def test_martin_moyce_5000():
     assert s["front_error_max"] < 0.19
 
 
-def test_a_tank_at_rest_stays_at_its_pressure_with_delta_hydrostatic():
-    # 20 × 20 for 4 and 16 √(L/g). Molteni & Colagrossi's δ-SPH (the default) lowers the floor's
-    # pressure without end: hydrostatic_error_max 0.57 % at 4, 3.5 % at 8, 7.7 % at 16 √(L/g)
-    # (measured; docs/accuracy.md "δ-SPH and the tank at rest"). Less its hydrostatic part
-    # (model.delta_hydrostatic) the column holds: 2.19 % and 2.55 % (the standard gradient's own
-    # error, steady). 1 point between the two fails the drift seven times over.
-    errors = [run("hydrostatic", n_particles=400, duration=d, model_changes=dict(delta_hydrostatic=True))[2]
-              ["hydrostatic_error_max"] for d in (4.0, 16.0)]
+def test_a_tank_at_rest_stays_at_its_pressure():
+    # 20 × 20 for 8 and 16 √(L/g). Molteni & Colagrossi's δ-SPH alone (delta_hydrostatic=false)
+    # lowers the floor's pressure without end: hydrostatic_error_max 0.57 % at 4, 3.5 % at 8,
+    # 7.7 % at 16 √(L/g), drift −0.75 % of ρ0 g H per √(L/g) at 8 (measured; docs/accuracy.md
+    # "δ-SPH and the tank at rest"). wcsph takes its hydrostatic part out (the default): 2.02 % at
+    # 8, 2.55 % at 16, drift +0.13 % per √(L/g) at 8 (the standard gradient's own error, steady).
+    # 1 point between the two fails the published term's drift four times over; 0.4 % per √(L/g)
+    # fails its drift measure, half of it.
+    errors, drifts = [], []
+    for d in (8.0, 16.0):
+        s = run("hydrostatic", n_particles=400, duration=d)[2]
+        errors.append(s["hydrostatic_error_max"])
+        drifts.append(s["hydrostatic_drift"])
     assert abs(errors[1] - errors[0]) < 0.01, errors
     assert max(errors) < 0.03, errors
+    assert max(abs(d) for d in drifts) < 0.004, drifts
+    # The measure sees the published term's drift (a transient could pass the error alone).
+    s = run("hydrostatic", n_particles=400, model_changes=dict(delta_hydrostatic=False))[2]
+    assert s["hydrostatic_drift"] < -0.004, s["hydrostatic_drift"]
 
 
 @pytest.mark.validation
 def test_hydrostatic_1600():
-    # 40 × 40 against the model's own column at rest: measured 0.668 % (target 1 %; issue 15's
-    # 0.5 %), 0.579 % against ρ0 g (H − y); 0.75 % holds it with the scatter of a step change
-    # (0.47–0.61 % against ρ0 g (H − y) over CFL 0.125–0.625, docs/stability.md).
+    # 40 × 40 to 8 √(L/g) against the model's own column at rest: measured 2.00 % (target 1 %;
+    # issue 15's 0.5 %: the standard gradient's lattice sum, 0.967 at h = 2.5 dx, leaves the
+    # pressure 0.3 % (top) to 2.0 % (floor) above the column; docs/accuracy.md), 1.96 % against
+    # ρ0 g (H − y), drift +0.05 % per √(L/g). 2.2 % holds it; 0.2 % per √(L/g) fails the published
+    # δ-SPH's drift (−0.43 %).
     case, recs, s = run("hydrostatic", n_particles=1600)
-    assert s["hydrostatic_error_max"] < 0.0075
-    assert s["hydrostatic_error_incompressible_max"] < 0.0075
+    assert s["hydrostatic_error_max"] < 0.022
+    assert s["hydrostatic_error_incompressible_max"] < 0.022
+    assert abs(s["hydrostatic_drift"]) < 0.002
 
 
 @pytest.mark.validation
