@@ -4,7 +4,8 @@
 # artificial viscosity nor delta-SPH, whose O(h) dissipation is the error that remains once the
 # operators are consistent (docs/accuracy.md, "Corrected operators"). Taylor-Green 50 x 50:
 # decay-rate error 0.0014 (wcsph: 2.83); the manufactured cells converge at order 1.9. Not for
-# splashing free-surface flows: the Fig. 1 streams run away with the corrected operators.
+# splashing free-surface flows: the Fig. 1 streams run away with the corrected operators, and
+# so does the hydrostatic tank at rest, after 4.7-7.4 sqrt(L/g) (docs/work-precision.md, df83e2a).
 defaults:
   - override /model: wcsph
 model:

@@ -99,14 +99,15 @@ def test_martin_moyce_small():
 
 def test_fig1_stream_bulk_density():
     # A Fig. 1 case: single_stream, 500 particles, μ = 0.25 Pa·s, to 8 √(L/g). The 99th
-    # percentile of |ρ − ρ0|/ρ0 over the bulk: its median over the outputs 0.34 %, its peak (an
-    # impact, one output long) 2.50 %, every particle's error 4.4 % at most (measured with wcsph's
-    # defaults, particle shifting A = 2 at CFL 0.5 with the compressed sound speed, `make fig1`;
+    # percentile of |ρ − ρ0|/ρ0 over the bulk: its median over the outputs 0.37 %, its peak (an
+    # impact, one output long) 3.11 %, every particle's error 3.7 % at most (measured with wcsph's
+    # defaults, `make fig1` at df83e2a; with δ-SPH as published 0.34 %, 2.50 %, 4.4 %;
+    # particle shifting A = 2 at CFL 0.5 with the compressed sound speed;
     # 0.38 %, 3.49 %, 3.6 % at CFL 0.375; without shifting 0.33 %, 2.13 %, 4.4 %). With the
     # pressure clamp p ≥ 0 (wcsph's default before f3c230c) they were 0.77 %, 32 % and 53 %: a
     # particle whose continuity density fell in the falling jet kept the deficit in the pool. The
     # bounds: the median 0.6 %, the peak 4 %, every particle 5 %; each fails the clamp. (The other
-    # five cases peak at 0.6-3.1 %: docs/stability.md "The default step since f7933fc".)
+    # five cases peak at 0.9-3.6 %: docs/accuracy.md "δ-SPH and the tank at rest".)
     case, recs, s = run("single_stream", mu=0.25)
     p99 = np.array([r["density_error_bulk_p99"] for r in recs])
     assert np.nanmedian(p99) < 0.006
@@ -131,9 +132,9 @@ def test_a_tank_at_rest_stays_at_its_pressure():
     # lowers the floor's pressure without end: hydrostatic_error_max 0.57 % at 4, 3.5 % at 8,
     # 7.7 % at 16 √(L/g), drift −0.75 % of ρ0 g H per √(L/g) at 8 (measured; docs/accuracy.md
     # "δ-SPH and the tank at rest"). wcsph takes its hydrostatic part out (the default): 2.02 % at
-    # 8, 2.55 % at 16, drift +0.13 % per √(L/g) at 8 (the standard gradient's own error, steady).
-    # 1 point between the two fails the published term's drift four times over; 0.4 % per √(L/g)
-    # fails its drift measure, half of it.
+    # 8, 2.55 % at 16, drift +0.13 % and +0.14 % per √(L/g) (the standard gradient's own error,
+    # steady). 1 point between the two fails the published term's drift four times over; 0.4 %
+    # per √(L/g) fails its drift measure, about half of it.
     errors, drifts = [], []
     for d in (8.0, 16.0):
         s = run("hydrostatic", n_particles=400, duration=d)[2]
