@@ -70,6 +70,7 @@ SUMMARIES = {
     "hydrostatic_error_incompressible_max": "hydrostatic_error_max against rho0 g (H - y), the incompressible pressure",
     "hydrostatic_error_instant_max": "largest instantaneous probe error in the last quarter, over rho0 g H",
     "hydrostatic_ringing": "largest standard deviation of a probe's pressure in the last quarter, over rho0 g H",
+    "hydrostatic_drift": "signed largest change of a probe's error over rho0 g H from the third quarter of the run to the last, per sqrt(L/g)",
     "ke_decay_rate": "least-squares decay rate of the kinetic energy (U/L)",
     "ke_decay_rate_exact": "16 pi^2 / Re (U/L)",
     "ke_decay_rate_error": "|ke_decay_rate / exact - 1|",
