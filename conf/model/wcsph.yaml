@@ -15,7 +15,7 @@ viscosity_form: morris      # morris | muller
 integrator: verlet          # verlet | leapfrog | symplectic_euler | paper
 boundary: wall_particles    # wall_particles | clamp_damp
 timestep: adaptive          # adaptive | fixed
-h_over_dx: 2.5              # kernel support radius / particle spacing
+h_over_dx: 3.0              # kernel support radius / particle spacing
 length_scale: 1.0           # the scenes' reference length L (m)
 rho0: 1000.0                # rest density (kg m-3)
 gravity: 9.81               # m s-2

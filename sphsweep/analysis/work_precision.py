@@ -19,7 +19,7 @@ from .accuracy import TARGETS
 # The dataset's order along scene and solver (conf/experiment/work_precision.yaml's sweep).
 SCENES = ("martin_moyce", "taylor_green", "hydrostatic")
 SOLVERS = ("wcsph", "wcsph_safety05", "wcsph_safety2", "wcsph_spiky", "wcsph_muller_pressure",
-           "wcsph_leapfrog", "wcsph_symplectic", "wcsph_h3", "wcsph_noshift", "wcsph_laplacian",
+           "wcsph_leapfrog", "wcsph_symplectic", "wcsph_h25", "wcsph_noshift", "wcsph_laplacian",
            "wcsph_corrected", "paper", "paper_safety05", "paper_report3d")
 
 
@@ -140,7 +140,7 @@ def default_axes() -> tuple:
     return (
         (f"step: safety {m.safety:g} (CFL number {m.cfl:g})", ("wcsph_safety05", "wcsph_safety2")),
         (f"integrator: {m.integrator}", ("wcsph_leapfrog", "wcsph_symplectic")),
-        (f"h/dx: {m.h_over_dx:g}", ("wcsph_h3",)),
+        (f"h/dx: {m.h_over_dx:g}", ("wcsph_h25",)),
         (f"shifting: {shifting}, {m.operators} operators", ("wcsph_noshift", "wcsph_laplacian",
                                                                  "wcsph_corrected")),
     )

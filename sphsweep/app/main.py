@@ -106,7 +106,7 @@ def sweep_coords(cfg: DictConfig, run, overrides: list[str]) -> dict:
         else:
             value = OmegaConf.select(cfg, key)
             if value is None:
-                # A config-group choice that writes elsewhere (+solver=wcsph_h3): its name.
+                # A config-group choice that writes elsewhere (+solver=wcsph_h25): its name.
                 value = raw
             elif OmegaConf.is_config(value):
                 value = OmegaConf.to_container(value, resolve=True)

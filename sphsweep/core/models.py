@@ -44,7 +44,13 @@ class Model:
     integrator: str = "verlet"  # integrators.py: why not leapfrog
     boundary: str = "wall_particles"
     timestep: str = "adaptive"
-    h_over_dx: float = 2.5  # support radius / spacing: about 20 neighbours
+    # Support radius / spacing: 24 lattice neighbours. 3 rather than 2.5 (20), from the accuracy
+    # ladders (docs/accuracy.md, "h = 3 dx by default"): 17 of make accuracy's 18 wcsph errors
+    # lower, by 1.03–4 × (the coarsest column's higher); the Wendland gradient's and Laplacian's
+    # lattice sums are 0.996 and 0.984 of exact at 3 dx, 0.966 and 0.955 at 2.5 dx (make
+    # accuracy's operator table); about 1.2 × the cost per particle-step for a 1.2 × longer step
+    # (dt scales with h); the stability map still 108 of 108 at safety ≤ 1.
+    h_over_dx: float = 3.0
     length_scale: float = 1.0  # the scenes' reference length L (tank width), model units
     rho0: float = 1000.0
     gravity: float = 9.81

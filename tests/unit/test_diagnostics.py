@@ -11,8 +11,10 @@ from sphsweep.scenes import get_scene
 
 
 def test_lattice_neighbours_counts_by_hand():
-    # h = 2.5 dx: 4 at r = 1, 4 at √2, 4 at 2, 8 at √5 (2√2 = 2.83 is out); 1.75 dx: r = 1 and √2.
+    # h = 2.5 dx: 4 at r = 1, 4 at √2, 4 at 2, 8 at √5 (2√2 = 2.83 is out); 3 dx (wcsph's): those
+    # and 4 at 2√2 (3 is out); 1.75 dx: r = 1 and √2.
     assert lattice_neighbours(2.5) == 20
+    assert lattice_neighbours(3.0) == 24
     assert lattice_neighbours(1.75) == 8
     # A point exactly at h is out (the passes test r < h).
     assert lattice_neighbours(2.0) == 8
@@ -39,7 +41,7 @@ def test_sampled_bulk_matches_a_brute_force_count():
     ij = pairs_brute(st.x, st.active, case.domain, case.params.h)
     counts = np.bincount(ij[:, 0], minlength=st.n)[st.fluid]
     full = lattice_neighbours(case.params.h / case.params.dx)
-    assert full == 20
+    assert full == 24  # wcsph's h = 3 dx
     assert out["spray_fraction"] == 0.0
     assert out["bulk_fraction"] == np.mean(counts >= BULK_SHARE * full)
     assert 0.6 < out["bulk_fraction"] < 0.95

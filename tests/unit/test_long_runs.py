@@ -68,14 +68,15 @@ def no_creep(r: dict, start: float) -> None:
 
 
 def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
-    r = long_run("dam", 50.0)
+    r = long_run("dam", 65.0)
     assert r["status"] == "completed", r["reason"]
     # Collapse time: the surge front reaches the far wall (95 % of the tank), ≈ 1.1 √(L/g).
     reached = np.flatnonzero(r["front"] >= 0.95 * r["case"].info["tank_width"])
     t_c = r["t"][reached[0]]
     assert 0.5 < t_c < 2.0, t_c
-    # Sloshing dies away in ~30 √(L/g) (μ = 0.25 Pa·s); after that it stays at rest for the rest
-    # of the run, which is more than 10 collapse times (measured: settled at 33.2, t_c = 1.1, with
+    # Sloshing dies away in ~35 √(L/g) (μ = 0.25 Pa·s); after that it stays at rest for the rest
+    # of the run, which is more than 10 collapse times (measured: settled at 36.2 at wcsph's
+    # h = 3 dx, hence a run of 65; 33.2 at h = 2.5 dx, t_c = 1.1, with
     # particle shifting at CFL 0.5; 30.8 at 0.375; 24.3 without shifting, 20 with the pressure clamp p ≥ 0, whose lost tension
     # damped the sloshing; the physical decay, the floor's boundary layer included, is ~4 × slower
     # than the fitted one (docs/stability.md, "Long runs"), so numerical dissipation sets this
@@ -84,8 +85,8 @@ def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
     assert r["t"][-1] - t_rest >= 10 * t_c, (t_rest, t_c)
     no_creep(r, t_rest)
     # The last third is below the rest threshold and still falling: the last tenth far below it
-    # (measured: 8.1e-4 and 4.4e-5 of the peak; 6.1e-4 and 1.9e-5 at CFL 0.375; 5e-5 for the
-    # last third without shifting).
+    # (measured: 3.9e-4 and 2.5e-5 of the peak at h = 3 dx over 65; at 2.5 dx over 50, 8.1e-4
+    # and 4.4e-5; 6.1e-4 and 1.9e-5 at CFL 0.375; 5e-5 for the last third without shifting).
     last = r["t"] >= 2 / 3 * r["t"][-1]
     assert r["ke"][last].max() < REST * r["ke"].max()
     tenth = r["t"] >= 0.9 * r["t"][-1]

@@ -17,8 +17,8 @@ def make(scene, model, mu=0.25, **kw):
 
 
 def test_column_at_rest_stays_at_rest():
-    # A 16 × 31 column filling its tank: hydrostatic start, wcsph walls.
-    case, s = make("dam", "wcsph", n_particles=500, tank_width=0.25, duration=3.0)
+    # A 16 × 31 column filling its tank: hydrostatic start, wcsph walls, for 12 √(L/g) (3.8 s).
+    case, s = make("dam", "wcsph", n_particles=500, tank_width=0.25, duration=12.0)
     H = case.info["column_height"]
     m0 = case.particles.mass[case.particles.kind == FLUID].sum()
     speeds, bulk = [], []
@@ -32,21 +32,21 @@ def test_column_at_rest_stays_at_rest():
     st = s.state
     fl = st.fluid
     assert res.status == "completed"
-    # The settling noise of a weakly compressible column: the start-up waves carry speeds of the
-    # order of the hydrostatic compression's acoustic scale g H / c0 = u / 20 (c0 = 10 u, u =
-    # √(2gH) ≈ 3.1 m/s). Measured (Wendland kernel, 500 particles, 1 s, wcsph's defaults): every
-    # particle at most 2.69 % of u (3.11 % with δ-SPH as published, 2.68 % without shifting);
-    # 4 % is under the acoustic scale. Then the waves die out: the 90th percentile of the speed
-    # in the last quarter of the run is at most 0.35 × its peak before (0.41 published, 0.36
-    # without shifting; its peak 1.9 % of u); 0.6 fails noise that does not decay. Not the
-    # largest speed: a particle of the row next to the floor pops now and then (0.08 m/s, at
-    # t = 0.96 s here, at 0.48 s with δ-SPH as published; it sits dx from the first wall row, where
-    # the wall contact force starts, which may be why: not measured), so the maximum's last
-    # quarter is 0.93 or 0.48 of its peak by chance.
+    # The settling noise of a weakly compressible column: start-up waves of at most the order of
+    # the hydrostatic compression's acoustic scale g H / c0 = u / 20 (c0 = 10 u, u = √(2gH) ≈
+    # 3.1 m/s), which then die out. Measured (wcsph's defaults, h = 3 dx): every particle at most
+    # 0.54 % of u; the 90th percentile of the speed peaks at 0.0126 m/s (0.40 % of u, t ≈ 1 s) and
+    # is 0.0007 m/s over the last eighth of the run (0.06 × its peak). At h = 2.5 dx (wcsph's
+    # default until the change to 3) the column was 5–10 × noisier: every particle up to 0.10 m/s,
+    # the 90th percentile 0.059 m/s falling to 0.016 (0.27 ×), a particle of the row next to the
+    # floor popping now and then. Bounds: 4 % of u (under the acoustic scale), and the last
+    # eighth's 90th percentile under 0.15 × its peak and 0.1 % of u, which noise that does not
+    # decay fails.
     u = math.sqrt(2 * 9.81 * H)
     assert max(speeds) < 0.04 * u
-    quarter = 3 * len(bulk) // 4
-    assert max(bulk[quarter:]) <= 0.6 * max(bulk[:quarter])
+    last = 7 * len(bulk) // 8
+    assert max(bulk[last:]) <= 0.15 * max(bulk)
+    assert max(bulk[last:]) < 0.001 * u
     assert np.all((st.x[fl, 0] > 0) & (st.x[fl, 0] < 0.25) & (st.x[fl, 1] > 0))
     # Density within 1 % of ρ0 (the hydrostatic head gives 0.5 % at the bottom).
     assert np.abs(st.rho[fl] / 1000.0 - 1).max() < 0.01

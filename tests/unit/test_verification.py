@@ -47,11 +47,14 @@ def test_the_channel_solution_meets_its_walls():
 @pytest.mark.parametrize("op", ["gradient", "laplacian", "divergence"])
 def test_corrected_operators_are_second_order_on_a_lattice(op):
     """On a lattice the corrected gradient, Laplacian and divergence converge at order 2 (measured
-    1.98, 1.99, 1.99 between 20² and 40²); the standard ones stall at the lattice factor."""
+    1.98, 1.99, 1.99 between 20² and 40² at wcsph's h = 3 dx); the standard ones stall at the
+    lattice factor, which at h = 2.5 dx is large enough to show by 40² (its gradient and Laplacian
+    stall at 0.034 and 0.045 there, at 0.0036 and 0.016 at 3 dx, by 160²: make accuracy's table)."""
     e1, e2 = (operator_error(op, n, CORRECTED) for n in (20, 40))
     assert order(e1, e2) >= 1.8
-    s1, s2 = (operator_error(op, n, get_model("wcsph")) for n in (20, 40))
-    assert e2 < 0.3 * s2
+    narrow = get_model("wcsph").with_(h_over_dx=2.5)
+    c2, s2 = (operator_error(op, 40, m) for m in (narrow.with_(operators="corrected"), narrow))
+    assert c2 < 0.3 * s2
 
 
 @pytest.mark.parametrize("op", ["gradient", "divergence"])

@@ -41,41 +41,44 @@ def run(scene, model="wcsph", mu=None, model_changes=None, **kw):
 
 def test_hydrostatic_small():
     # 10 × 10 particles, gravity eased in over 0.5 √(L/g), to 4 √(L/g): the gauge pressure
-    # (averaged over the last quarter) against the model's own column at rest within 3 % of
-    # ρ0 g H (measured 2.35 %, mean 1.61 %; 2.28 % against ρ0 g (H − y); the ladder's 20 × 20 and
-    # 40 × 40 at 8 √(L/g): 2.02 % and 2.00 %, the standard gradient's lattice error). 3 % fails a
-    # gradient normalisation as poor as spiky's (5–8 %). It does not fail a lost wall correction
-    # (Adami's hydrostatic term dropped from the wall pressure: 3.0 %, measured before
+    # (averaged over the last quarter) against the model's own column at rest within 4 % of
+    # ρ0 g H (measured 3.54 %, mean 0.72 %; 3.29 % against ρ0 g (H − y); 2.35 % and 1.61 % at
+    # h = 2.5 dx, the one ladder level h = 3 dx does worse: its support is 0.6 of the tank's
+    # half-width here; the ladder's 20 × 20 and 40 × 40 at 8 √(L/g): 0.65 % and 0.52 %). 4 % fails
+    # a gradient normalisation as poor as spiky's (5–8 %). It does not fail a lost wall correction
+    # (Adami's hydrostatic term dropped from the wall pressure: 3.0 %, measured at 2.5 dx before
     # model.delta_hydrostatic): the fluid's pressure is set by the weight above it, whatever holds
     # it up; test_solver.py::test_column_at_rest_stays_at_rest and tests/regression catch that one.
     case, recs, s = run("hydrostatic", n_particles=100, ramp=0.5, duration=4.0)
-    assert s["hydrostatic_error_max"] < 0.03
-    assert s["hydrostatic_error_mean"] < 0.02
+    assert s["hydrostatic_error_max"] < 0.04
+    assert s["hydrostatic_error_mean"] < 0.012
     # The pressure grows with depth: the probes read a monotone profile.
     p = recs[-1]["pressure_probe"]
     assert np.all(np.diff(p) > 0)
 
 
 def test_poiseuille_small():
-    # 10 across, to t = L²/ν. The start-up profiles within 1.3 % of u_max (measured), the steady one
-    # within 3.1 % (measured; 4.1–4.3 % at 20 and 40 across: the Morris operator's lattice sum at
-    # h = 2.5 dx is 0.956, so the steady profile is ~4 % too fast at every resolution).
+    # 10 across, to t = L²/ν, at wcsph's h = 3 dx: the start-up profiles within 1.66 % of u_max,
+    # the steady one within 1.55 %, its centre 0.44 % slow (measured; 1.08 % and 1.1 % fast at 20
+    # across). At h = 2.5 dx, wcsph's until the change to 3, the steady profile was 3.1–4.3 % too
+    # fast at every resolution (the Morris Laplacian's lattice sum 0.956 there, 0.984 at 3 dx).
+    # 2.5 % and 2 % hold the measured level and fail the narrower kernel's error.
     case, recs, s = run("poiseuille", n_particles=100)
     assert s["profile_error_startup"] < 0.025
-    assert s["profile_error_steady"] < 0.05
-    # Too fast, not too slow: the sign of the known deficit.
-    assert 1.0 < s["u_centre_ratio"] < 1.05
+    assert s["profile_error_steady"] < 0.02
+    assert 0.98 < s["u_centre_ratio"] < 1.02
 
 
 def test_taylor_green_early_decay():
     # 50 × 50 at Re = 100 over t ≤ 0.05 L/U, before the Lagrangian lattice is sheared at the
-    # vortices' stagnation points: the kinetic-energy decay rate within 2.4 % of 16π²/Re, velocity
-    # L1 error 1.1 % (measured with `verlet`; 1.5 % and 1.3 % with `leapfrog`; 5.5 % at 25 × 25).
-    # This is the Morris viscosity in a periodic flow; the full run to t = 1 misses the target
-    # (docs/accuracy.md).
+    # vortices' stagnation points: the kinetic-energy decay rate within 4.5 % of 16π²/Re (too
+    # fast), velocity L1 error 1.03 % (measured at wcsph's h = 3 dx; at 2.5 dx 2.4 % and 1.1 %, at
+    # 25 × 25 9.9 % and 0.95 %: the wider kernel's artificial viscosity, α c0 h/2, is 1.2 × as
+    # large: the likely cause, not separated). This is the Morris viscosity in a periodic flow; the full run to t = 1 misses the
+    # target (docs/accuracy.md). 5.5 % and 1.5 % hold the measured level.
     case, recs, s = run("taylor_green", duration=0.05, output_every=0.01)
-    assert s["ke_decay_rate_error"] < 0.03
-    assert s["velocity_l1_error_max"] < 0.02
+    assert s["ke_decay_rate_error"] < 0.055
+    assert s["velocity_l1_error_max"] < 0.015
 
 
 def test_martin_moyce_small():
@@ -119,29 +122,30 @@ def test_fig1_stream_bulk_density():
 
 @pytest.mark.validation
 def test_martin_moyce_5000():
-    # 5,000 particles: measured 13.9 % mean (max 17.4 %) over T ≤ 3, the front ahead of the data
-    # (no gate-release lag modelled; 15.5 % and 19 % with the pressure clamp). 15.5 % and 19 % hold
-    # the new level within ~1.5 points.
+    # 5,000 particles: measured 13.6 % mean (max 16.4 %) over T ≤ 3 at wcsph's h = 3 dx, the front
+    # ahead of the data (no gate-release lag modelled; 13.9 % and 17.4 % at 2.5 dx, 15.5 % and 19 %
+    # with the pressure clamp). 15 % and 18 % hold the level within ~1.5 points.
     case, recs, s = run("martin_moyce", n_particles=5000)
-    assert s["front_error_mean"] < 0.155
-    assert s["front_error_max"] < 0.19
+    assert s["front_error_mean"] < 0.15
+    assert s["front_error_max"] < 0.18
 
 
 def test_a_tank_at_rest_stays_at_its_pressure():
     # 20 × 20 for 8 and 16 √(L/g). Molteni & Colagrossi's δ-SPH alone (delta_hydrostatic=false)
     # lowers the floor's pressure without end: hydrostatic_error_max 0.57 % at 4, 3.5 % at 8,
     # 7.7 % at 16 √(L/g), drift −0.75 % of ρ0 g H per √(L/g) at 8 (measured; docs/accuracy.md
-    # "δ-SPH and the tank at rest"). wcsph takes its hydrostatic part out (the default): 2.02 % at
-    # 8, 2.55 % at 16, drift +0.13 % and +0.14 % per √(L/g) (the standard gradient's own error,
-    # steady). 1 point between the two fails the published term's drift four times over; 0.4 %
-    # per √(L/g) fails its drift measure, about half of it.
+    # "δ-SPH and the tank at rest"; those at h = 2.5 dx; at wcsph's 3 dx 6.6 % at 8, drift −0.83 %).
+    # wcsph takes its hydrostatic part out (the default): 0.65 % at 8, 0.82 % at 16, drift +0.09 %
+    # and +0.03 % per √(L/g) (2.02 % and 2.55 % at 2.5 dx: the standard gradient's own error,
+    # steady). Half a point between the two fails the published term's drift eight times over;
+    # 0.4 % per √(L/g) fails its drift measure, half of it.
     errors, drifts = [], []
     for d in (8.0, 16.0):
         s = run("hydrostatic", n_particles=400, duration=d)[2]
         errors.append(s["hydrostatic_error_max"])
         drifts.append(s["hydrostatic_drift"])
-    assert abs(errors[1] - errors[0]) < 0.01, errors
-    assert max(errors) < 0.03, errors
+    assert abs(errors[1] - errors[0]) < 0.005, errors
+    assert max(errors) < 0.012, errors
     assert max(abs(d) for d in drifts) < 0.004, drifts
     # The measure sees the published term's drift (a transient could pass the error alone).
     s = run("hydrostatic", n_particles=400, model_changes=dict(delta_hydrostatic=False))[2]
@@ -150,22 +154,22 @@ def test_a_tank_at_rest_stays_at_its_pressure():
 
 @pytest.mark.validation
 def test_hydrostatic_1600():
-    # 40 × 40 to 8 √(L/g) against the model's own column at rest: measured 2.00 % (target 1 %;
-    # issue 15's 0.5 %: the standard gradient's lattice sum, 0.967 at h = 2.5 dx, leaves the
-    # pressure 0.3 % (top) to 2.0 % (floor) above the column; docs/accuracy.md), 1.96 % against
-    # ρ0 g (H − y), drift +0.05 % per √(L/g). 2.2 % holds it; 0.2 % per √(L/g) fails the published
-    # δ-SPH's drift (−0.43 %).
+    # 40 × 40 to 8 √(L/g) against the model's own column at rest: measured 0.52 % at wcsph's
+    # h = 3 dx (target 1 %; issue 15's 0.5 %), 0.28 % against ρ0 g (H − y), drift +0.04 % per
+    # √(L/g); at 2.5 dx 2.00 % (the gradient's lattice sum 0.967 there, 0.997 at 3 dx). 0.6 % and
+    # 0.4 % hold it; 0.2 % per √(L/g) fails the published δ-SPH's drift (−0.52 %, its error 3.2 %).
     case, recs, s = run("hydrostatic", n_particles=1600)
-    assert s["hydrostatic_error_max"] < 0.022
-    assert s["hydrostatic_error_incompressible_max"] < 0.022
+    assert s["hydrostatic_error_max"] < 0.006
+    assert s["hydrostatic_error_incompressible_max"] < 0.004
     assert abs(s["hydrostatic_drift"]) < 0.002
 
 
 @pytest.mark.validation
-def test_poiseuille_target_met_at_h_3dx():
-    # The 1 % target is met with h = 3 dx (Wendland's Morris lattice sum 0.985): measured 1.09 %
-    # at 20 across; 1.5 % holds it. At the default h = 2.5 dx it is 4.1 % (test above).
-    case, recs, s = run("poiseuille", model_changes={"h_over_dx": 3.0})
+def test_poiseuille_400():
+    # 20 across at wcsph's h = 3 dx (Wendland's Morris lattice sum 0.984): measured 1.08 % steady,
+    # 0.44 % in start-up; the 1 % target missed by a hair. 1.5 % and 1 % hold it; h = 2.5 dx
+    # (4.1 %, wcsph's until the change) fails it.
+    case, recs, s = run("poiseuille")
     assert s["profile_error_steady"] < 0.015
     assert s["profile_error_startup"] < 0.01
 
