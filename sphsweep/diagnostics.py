@@ -35,7 +35,7 @@ VARIABLES = {
     "column_height": ("height of the fluid column at the back wall", "m"),
     "column_h_over_2a": ("column height at the back wall over the initial height, H/(2a)", "1"),
     "t_nondim": ("Martin & Moyce time T = t sqrt(2 g / a)", "1"),
-    "pool_height": ("height of the highest fluid particle within the pool (below the nozzles)", "m"),
+    "pool_height": ("pool depth: median over 2 dx wide columns of the top of the fluid standing on the floor (no gap over 2 dx), plus dx/2", "m"),
     # Validation scenes' error measures (scenes/<name>.py defines each); a third entry names the
     # dimension of an array-valued one (its coordinate is in Case.coords).
     "front_error": ("relative error of Z/a against Martin & Moyce (1952) at this T", "1"),
@@ -187,6 +187,38 @@ def column_height(st: Particles, x_wall: float, dx: float) -> float:
     return float(st.x[f, 1].max() + 0.5 * dx) if f.any() else 0.0
 
 
+def pool_height(x: np.ndarray, x0: float, y0: float, width: float, dx: float) -> float:
+    """The pool's depth (m): over the tank's columns 2 dx wide, the median of the top of the fluid
+    that stands on the floor, plus half a spacing; 0 where a column is dry.
+
+    x (N, 2): the fluid's positions (m); x0, y0, width: the tank's left wall, floor and width (m);
+    the depth is measured from y0. A column's
+    fluid counts from the floor up to its first vertical gap wider than 2 dx, so a falling jet and
+    flying splash above the pool are not the pool (the highest particle was: the Fig. 1 streams
+    read their nozzle height, 0.6 m, while pouring), and the median over columns ignores the few a
+    jet or a sheet climbing a wall stands in.
+    """
+    # Two spacings wide, so a disordered pool has about two particles a row in each column and no
+    # gap over 2 dx inside it.
+    n = max(1, int(width / (2.0 * dx)))
+    tops = np.zeros(n)
+    if x.shape[0] == 0:
+        return 0.0
+    col = np.clip(((x[:, 0] - x0) * (n / width)).astype(np.int64), 0, n - 1)
+    order = np.lexsort((x[:, 1], col))
+    col, y = col[order], x[order, 1]
+    starts = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])
+    ends = np.r_[starts[1:], col.size]
+    for s, e in zip(starts, ends):
+        ys = y[s:e]
+        # Standing on the floor: the column's lowest particle within 2 dx of it.
+        if ys[0] - y0 > 2.0 * dx:
+            continue
+        gaps = np.flatnonzero(np.diff(ys) > 2.0 * dx)
+        tops[col[s]] = (ys[gaps[0]] if gaps.size else ys[-1]) - y0 + 0.5 * dx
+    return float(np.median(tops))
+
+
 def sample(solver, case) -> dict:
     """Every diagnostic of `case` at the solver's current time."""
     st = solver.state
@@ -221,7 +253,7 @@ def sample(solver, case) -> dict:
         hc = column_height(st, case.domain.xmin, dx)
         out.update(column_height=hc, column_h_over_2a=hc / case.info["column_height"])
     if "pool_height" in case.diagnostics:
-        out.update(pool_height=float(st.x[f, 1].max() + 0.5 * dx) if rho.size else 0.0)
+        out.update(pool_height=pool_height(st.x[f], case.domain.xmin, case.domain.ymin, case.info["tank_width"], dx))
     if case.measure is not None:
         out.update(case.measure(solver, case, out))
     return out

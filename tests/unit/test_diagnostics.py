@@ -6,7 +6,7 @@ import numpy as np
 from sphsweep.core.models import get_model
 from sphsweep.core.neighbours import pairs_brute
 from sphsweep.core.solver import Solver
-from sphsweep.diagnostics import BULK_SHARE, density_error_bulk, lattice_neighbours, sample
+from sphsweep.diagnostics import BULK_SHARE, density_error_bulk, lattice_neighbours, pool_height, sample
 from sphsweep.scenes import get_scene
 
 
@@ -52,3 +52,24 @@ def test_sampled_bulk_matches_a_brute_force_count():
     top = 9.81 * case.info["column_height"] / case.params.c0**2
     assert 0.8 * top < out["density_error_bulk_p99"] <= 1.01 * top, (out["density_error_bulk_p99"], top)
     assert out["density_error_bulk_p99"] <= out["density_error_max"]
+
+
+def test_pool_height_is_the_pool_not_the_jet_above_it():
+    """A lattice pool 0.2 m deep across a 1 m tank (dx = 0.01), with a continuous jet standing in
+    it up to 0.6 m, a jet of drops spaced 3 dx above it, a drop in flight and a sheet climbing the
+    right wall: the depth is the pool's, to the particle (the highest particle would say 0.6)."""
+    dx, W, H = 0.01, 1.0, 0.2
+    gx, gy = np.meshgrid((np.arange(100) + 0.5) * dx, (np.arange(20) + 0.5) * dx)
+    pool = np.stack([gx.ravel(), gy.ravel()], 1)
+    jet = np.stack([np.full(40, 0.305), H + (np.arange(40) + 0.5) * dx], 1)
+    drops = np.stack([np.full(10, 0.705), H + 0.5 * dx + 3 * dx * (np.arange(10) + 1)], 1)
+    flight = np.array([[0.5, 0.45]])
+    sheet = np.stack([np.full(15, 0.995), H + (np.arange(15) + 0.5) * dx], 1)
+    x = np.concatenate([pool, jet, drops, flight, sheet])
+    assert x[:, 1].max() > 0.59
+    assert abs(pool_height(x, 0.0, 0.0, W, dx) - H) < 1e-12
+    # Measured from the floor y0, wherever it is.
+    assert abs(pool_height(x + [0.0, 2.0], 0.0, 2.0, W, dx) - H) < 1e-12
+    # A pool over 40 % of the floor: most columns are dry, and the median says no pool yet.
+    assert pool_height(pool[pool[:, 0] < 0.4], 0.0, 0.0, W, dx) == 0.0
+    assert pool_height(np.zeros((0, 2)), 0.0, 0.0, W, dx) == 0.0
