@@ -200,10 +200,10 @@ def pool_height(x: np.ndarray, x0: float, y0: float, width: float, dx: float) ->
     """
     # Two spacings wide, so a disordered pool has about two particles a row in each column and no
     # gap over 2 dx inside it.
-    n = max(1, int(width / (2.0 * dx)))
-    tops = np.zeros(n)
     if x.shape[0] == 0:
         return 0.0
+    n = max(1, int(width / (2.0 * dx)))
+    tops = np.zeros(n)
     col = np.clip(((x[:, 0] - x0) * (n / width)).astype(np.int64), 0, n - 1)
     order = np.lexsort((x[:, 1], col))
     col, y = col[order], x[order, 1]

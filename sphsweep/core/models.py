@@ -75,8 +75,8 @@ class Model:
     # δ-SPH without the hydrostatic density difference (Fourtakis et al. 2019; terms/density_diffusion.py):
     # Molteni & Colagrossi's term diffuses the column's own density gradient where a kernel support is
     # cut (the floor, the surface), so a tank at rest loses pressure at its floor without end
-    # (20 × 20: 0.57 % off its column at 4 √(L/g), 3.5 % at 8, 7.7 % at 16; with this, 2.2–2.6 %,
-    # steady). On, since the stability map holds 108 of 108 cells with 150 backstop catches against
+    # (20 × 20 at h = 2.5 dx: 0.57 % off its column at 4 √(L/g), 3.5 % at 8, 7.7 % at 16; with
+    # this, 2.2–2.6 %, steady; at 3 dx 0.65–0.82 %). On, since the stability map holds 108 of 108 cells with 150 backstop catches against
     # 1,100, Fig. 1's bulk density error is unchanged and it costs 3–4 % per particle-step
     # (docs/accuracy.md, "δ-SPH and the tank at rest").
     delta_hydrostatic: bool = True

@@ -26,8 +26,8 @@ window (the accuracy target's measure; see `summarize` for why averaged),
 `hydrostatic_error_incompressible_max` (the same against ρ0 g (H − y)),
 `hydrostatic_error_instant_max` (the largest instantaneous error in it), `hydrostatic_ringing`
 (the largest standard deviation of a probe's pressure in it, over ρ0 g H) and `hydrostatic_drift`
-(the trend of the probes' mean error once settled, per √(L/g): a measure a transient cannot pass;
-see `drift`).
+(the largest change of a probe's error from the third quarter of the run to the last, per
+√(L/g): a measure a transient cannot pass; see `drift`).
 """
 
 import math
@@ -133,8 +133,9 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
     if not late.any():
         late = t == t.max()
     ref = case.info["rho0"] * case.info["g"] * case.info["depth"]
-    p = np.array([r["pressure_probe"] for r in records])[late]
-    e = np.array([r["pressure_exact"] for r in records])[late]
+    probe = np.array([r["pressure_probe"] for r in records])
+    exact = np.array([r["pressure_exact"] for r in records])
+    p, e = probe[late], exact[late]
     w = np.array([r["pressure_incompressible"] for r in records])[late]
     avg = np.abs(np.nanmean(p, 0) - np.nanmean(e, 0)) / ref
     avg_w = np.abs(np.nanmean(p, 0) - np.nanmean(w, 0)) / ref
@@ -143,13 +144,14 @@ def summarize(times: np.ndarray, records: list[dict], case: Case) -> dict:
                 hydrostatic_error_incompressible_max=float(np.nanmax(avg_w)),
                 hydrostatic_error_instant_max=float(np.nanmax(inst)),
                 hydrostatic_ringing=float(np.nanmax(np.nanstd(p, 0)) / ref),
-                hydrostatic_drift=drift(t, records, case),
+                hydrostatic_drift=drift(t, (probe - exact) / ref, case),
                 error=float(np.nanmax(avg)), error_name="hydrostatic_error_max")
 
 
-def drift(t: np.ndarray, records: list[dict], case: Case) -> float:
+def drift(t: np.ndarray, e: np.ndarray, case: Case) -> float:
     """How far the column's pressure still moves once settled: for each probe, the change of its
-    error (p − p_exact)/(ρ0 g H) from the third quarter of the run to the last (each averaged
+    error e = (p − p_exact)/(ρ0 g H) ((T, probes), at the output times t) from the third quarter
+    of the run to the last (each averaged
     over its quarter, the ringing with it), over the time between the quarters' middles in
     √(L/g); the probe that moves most, signed (1 per √(L/g); NaN if a quarter lies in the ramp).
 
@@ -163,8 +165,6 @@ def drift(t: np.ndarray, records: list[dict], case: Case) -> float:
     last = (t >= 0.75 * end) & (t >= ramp)
     if third.sum() < 2 or last.sum() < 2:
         return math.nan
-    ref = case.info["rho0"] * case.info["g"] * case.info["depth"]
-    e = np.array([r["pressure_probe"] - r["pressure_exact"] for r in records]) / ref
     change = np.nanmean(e[last], 0) - np.nanmean(e[third], 0)
     if not np.isfinite(change).any():
         return math.nan

@@ -12,7 +12,7 @@ under gravity g, −ρ_i (g·x_ij) / c_i² to first order in x_ij = x_i − x_j 
 Molteni & Colagrossi's ψ is a Laplacian of ρ, zero for the column's linear density in a full
 support but not where the support is cut (the floor, whose walls are no neighbours here, and the
 surface), so it diffuses the hydrostatic gradient away and a tank at rest loses pressure at its
-floor over time (hydrostatic tank, 20 × 20, 16 √(L/g): 7.7 % of ρ0 g H at the deepest probe;
+floor over time (hydrostatic tank, 20 × 20 at h = 2.5 dx, 16 √(L/g): 7.7 % of ρ0 g H at the deepest probe;
 0.1 → 0 makes it 2.1 %). Subtracting the hydrostatic part (Fourtakis, Stansby, Rogers & Lind
 2019, who take it relative to ρ0 at zero pressure; here relative to particle i's own state) leaves
 ψ_ij = 0 pair by pair in a column at rest, wherever the support is cut.
