@@ -20,6 +20,7 @@ gamma: 7.0                  # Tait only (unused)
 clamp_pressure: false
 wall_repulsion: 0.0
 av_alpha: 0.0
+av_switch: none
 delta: 0.0
 delta_hydrostatic: false
 shifting: 0.0

@@ -22,7 +22,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from ..checks import ConfigError, at_least, one_of, positive
 from ..core.models import MODELS, Model
-from ..core.params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, OPERATORS, PRESSURE_FORMS, TIMESTEPS,
+from ..core.params import (AV_SWITCHES, BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, OPERATORS, PRESSURE_FORMS, TIMESTEPS,
                            VISCOSITY_FORMS)
 from ..core.kernels import KERNELS
 from ..scenes import SCENES, Scene
@@ -79,6 +79,7 @@ class ModelConfig(_ModelFields):
         one_of("model.density", self.density, DENSITY_FORMS, allow_none=False)
         one_of("model.pressure", self.pressure, PRESSURE_FORMS, allow_none=False)
         one_of("model.operators", self.operators, OPERATORS, allow_none=False)
+        one_of("model.av_switch", self.av_switch, AV_SWITCHES, allow_none=False)
         one_of("model.viscosity_form", self.viscosity_form, VISCOSITY_FORMS, allow_none=False)
         one_of("model.integrator", self.integrator, INTEGRATORS, allow_none=False)
         one_of("model.boundary", self.boundary, BOUNDARIES, allow_none=False)

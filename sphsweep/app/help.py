@@ -24,8 +24,8 @@ from omegaconf import OmegaConf
 
 from ..core.kernels import KERNELS
 from ..core.models import MODELS
-from ..core.params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, PRESSURE_FORMS, TIMESTEPS,
-                           VISCOSITY_FORMS)
+from ..core.params import (AV_SWITCHES, BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, OPERATORS,
+                           PRESSURE_FORMS, TIMESTEPS, VISCOSITY_FORMS)
 from ..scenes import SCENES
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
@@ -33,7 +33,7 @@ CONF = Path(__file__).resolve().parents[2] / "conf"
 # The model keys whose value is one of a registry's names: the help lists the names.
 CHOICES = {"kernel": KERNELS, "eos": EOS, "density": DENSITY_FORMS, "pressure": PRESSURE_FORMS,
            "viscosity_form": VISCOSITY_FORMS, "integrator": INTEGRATORS, "boundary": BOUNDARIES,
-           "timestep": TIMESTEPS}
+           "timestep": TIMESTEPS, "operators": OPERATORS, "av_switch": AV_SWITCHES}
 
 MODEL_SUMMARY = {
     "wcsph": "weakly compressible SPH in SI units (m, s, kg/m³, Pa·s): Tait, δ-SPH, Wendland C2, "

@@ -356,6 +356,10 @@ def _run(run, out_dir: Path, case_name: str, sweep_coords: dict, config_yaml: st
             log.info("%s: %s = %.4g", case_name, summary.get("error_name", "error"), summary["error"])
     if solver is not None:
         attrs.update({f"info_{k}": v for k, v in case.info.items() if isinstance(v, (int, float, str))})
+        # The constants the compiled step ran with (core/params.py), derived ones included (c0, h,
+        # the artificial viscosity's α as applied).
+        attrs.update({f"params_{k}": (int(v) if isinstance(v, bool) else v)
+                      for k, v in case.params._asdict().items() if isinstance(v, (int, float))})
     dims = case.coords if solver is not None else {}
     try:
         if records:

@@ -24,9 +24,10 @@ import math
 from dataclasses import dataclass, field, replace
 
 from .kernels import get_kernel
-from .params import (BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS,
+from .params import (AV_SWITCHES, BOUNDARIES, DENSITY_FORMS, EOS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS,
                      TIMESTEPS, VISCOSITY_FORMS, Params, code)
 from .state import Domain
+from .terms import artificial_viscosity
 
 
 @dataclass(frozen=True)
@@ -71,6 +72,14 @@ class Model:
     # particle, so fluid at rest (dx from the first wall row) does not feel it.
     wall_repulsion: float = 0.1
     av_alpha: float = 0.02  # Monaghan 1992 artificial viscosity, against impact splashes
+    # none | viscous: with viscous the artificial viscosity adds only what the fluid's own
+    # viscosity leaves of its ν_AV = α c0 ĥ / 8 (terms/artificial_viscosity.py): water keeps 99 % of
+    # α (Martin & Moyce), the Fig. 1 cases at μ = 0.25 Pa·s 87–89 %, at μ = 2.5 Pa·s, Taylor–Green,
+    # Poiseuille and the manufactured flows none. With the corrected divergence (below) it takes
+    # Taylor–Green's decay-rate error from 0.0455 to 0.0071 at 50 × 50 (the term had been an 8 %
+    # excess viscosity there). Not the default, with that divergence (+solver=wcsph_divergence;
+    # docs/accuracy.md, "The corrected divergence and the artificial viscosity's share").
+    av_switch: str = "none"
     delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
     # δ-SPH without the hydrostatic density difference (Fourtakis et al. 2019; terms/density_diffusion.py):
     # Molteni & Colagrossi's term diffuses the column's own density gradient where a kernel support is
@@ -86,7 +95,15 @@ class Model:
     # Taylor–Green's decay-rate error 2.54 → 1.24 at 50 × 50, the manufactured flows 0.21 → 0.14,
     # the stability map still 108 of 108 at safety ≤ 1, for 11–18 % more time per particle-step.
     shifting: float = 2.0
-    # standard | corrected: the bulk's pressure gradient and Laplacian (terms/correction.py).
+    # standard | corrected | laplacian | divergence: which of the bulk's operators are corrected
+    # (terms/correction.py). divergence: the continuity equation's ∇·v alone, exact for a linear
+    # velocity on any arrangement. The standard divergence of a strained arrangement is
+    # tr(∇v M) ≠ 0 where M ≠ I, so a Taylor–Green vortex's density (and mean pressure) rose by 2.5 %
+    # in 0.25 L/U, 5 × its dynamic pressure, and the momentum form turned that into noise: the
+    # decay-rate error 0.854 → 0.0455 at 50 × 50 (AV kept), the manufactured flows 1.5–6 × lower.
+    # Not the default: in the stability map at safety ≤ 1 one inviscid cell of 108 diverged with
+    # each of the two variants measured (a stream into its pool, a dam against its wall), where the
+    # standard divergence holds all 108 (+solver=wcsph_divergence).
     operators: str = "standard"
     no_slip: bool = True
     wall_damp: float = 0.0
@@ -232,7 +249,8 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         viscosity_form=code(VISCOSITY_FORMS, "viscosity_form", model.viscosity) if mu > 0 else 0,
         mu=float(mu),
         density_form=code(DENSITY_FORMS, "density", model.density),
-        av_alpha=model.av_alpha,
+        av_alpha=artificial_viscosity.alpha_applied(
+            model.av_alpha, code(AV_SWITCHES, "av_switch", model.av_switch), mu / model.rho0, c, 0.5 * h),
         wall_repulsion=model.wall_repulsion,
         delta=model.delta,
         delta_hydrostatic=1.0 if model.delta_hydrostatic else 0.0,

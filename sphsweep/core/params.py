@@ -11,8 +11,12 @@ EOS = {"ideal_gas": 0, "tait": 1}
 KERNEL_SHAPES = {"muller": 0, "wendland": 1}
 PRESSURE_FORMS = {"muller": 0, "momentum": 1}
 # standard: the pressure form and Morris's sum as they are; corrected: terms/correction.py in the
-# bulk (pressure gradient, divergence, Laplacian); laplacian: its viscous Laplacian alone.
-OPERATORS = {"standard": 0, "corrected": 1, "laplacian": 2}
+# bulk (pressure gradient, divergence, Laplacian); laplacian: its viscous Laplacian alone;
+# divergence: the continuity equation's divergence alone.
+OPERATORS = {"standard": 0, "corrected": 1, "laplacian": 2, "divergence": 3}
+# The artificial viscosity's share (terms/artificial_viscosity.py): all of α, or what the physical
+# viscosity leaves (viscous).
+AV_SWITCHES = {"none": 0, "viscous": 1}
 VISCOSITY_FORMS = {"none": 0, "muller": 1, "morris": 2}
 DENSITY_FORMS = {"summation": 0, "continuity": 1}
 INTEGRATORS = {"paper": 0, "symplectic_euler": 1, "leapfrog": 2, "verlet": 3}
@@ -62,7 +66,7 @@ class Params(NamedTuple):
     mu: float  # dynamic viscosity (Pa·s); 0 skips the viscous term
     density_form: int
     wall_repulsion: float  # short-range wall contact force, K / c0² (0 skips it)
-    av_alpha: float  # Monaghan artificial viscosity α (0 skips it)
+    av_alpha: float  # Monaghan artificial viscosity α as applied (0 skips it; models.params: model.av_switch)
     delta: float  # δ-SPH density diffusion coefficient (continuity form only; 0 skips it)
     delta_hydrostatic: float  # 1: δ-SPH less the hydrostatic density difference (terms/density_diffusion.py); 0: without
     operators: int  # OPERATORS code

@@ -34,6 +34,7 @@ VISC_MULLER = 1
 VISC_MORRIS = 2
 CORRECTED_ALL = OPERATORS["corrected"]
 CORRECTED_LAPLACIAN = OPERATORS["laplacian"]
+CORRECTED_DIVERGENCE = OPERATORS["divergence"]
 
 _momentum = pressure.momentum
 _muller_pressure = pressure.muller
@@ -51,6 +52,7 @@ _moment = correction.moment
 _pressure_difference = correction.pressure_difference
 _inverse = correction.inverse
 BULK = correction.BULK
+ISO = correction.ISO
 SURFACE = shifting.SURFACE
 
 
@@ -71,7 +73,8 @@ class PairSwitches(NamedTuple):
     shifting: bool  # ∇C and the free-surface test of particle shifting (with accelerations only)
     # The bulk's corrected operators (terms/correction.py): 0 none, 1 the pressure gradient, the
     # continuity's divergence and the Laplacian (CORRECTED_ALL), 2 the viscous Laplacian alone
-    # (CORRECTED_LAPLACIAN); the rate pass takes 1 or 0.
+    # (CORRECTED_LAPLACIAN), 3 the continuity's divergence alone (CORRECTED_DIVERGENCE); the rate
+    # pass takes 1, 3 or 0.
     corrected: int = 0
 
 
@@ -141,9 +144,16 @@ def pair_pass(sw: PairSwitches):
     accel, momentum, visc, av, rep, cont, diffusion, periodic, wendland, shift, corrected = sw
     hydrostatic = diffusion == DIFFUSION_HYDROSTATIC
     morris = visc == VISC_MORRIS
-    # The pressure gradient and the divergence corrected (else only Morris's Laplacian).
+    # What is corrected: the pressure gradient (with the divergence and the Laplacian), the
+    # continuity's divergence, Morris's Laplacian.
     grad_corr = corrected == CORRECTED_ALL
-    corrected = grad_corr or (corrected == CORRECTED_LAPLACIAN and morris and accel)
+    div_corr = cont and (grad_corr or corrected == CORRECTED_DIVERGENCE)
+    lap_corr = accel and morris and (grad_corr or corrected == CORRECTED_LAPLACIAN)
+    # the divergence alone: not at a particle with a wall within its support
+    div_only = corrected == CORRECTED_DIVERGENCE
+    corrected = grad_corr or div_corr or lap_corr  # M_i is summed
+    # ∇v: for shifting and the corrected Laplacian.
+    tensor = shift or lap_corr
     # The Shepard sum marks the free surface for shifting and for the corrected operators.
     shepard = shift or corrected
     pad = not periodic
@@ -275,6 +285,7 @@ def pair_pass(sw: PairSwitches):
             div = 0.0
             dif = 0.0
             cnt = 0.0
+            wnb = 0.0
             cx, cy = cell_coords(cell_of[i], g)
             for row in range(-1, 2):
                 for part in range(parts):
@@ -321,7 +332,9 @@ def pair_pass(sw: PairSwitches):
                             mxx += mxx_
                             mxy += mxy_
                             myy += myy_
-                            if cont and grad_corr:
+                            if div_only:
+                                wnb += inside * (1.0 - fj)
+                            if div_corr:
                                 # Σ V_j (v_j − v_i) ⊗ ∇W_ij with the walls at rest, for ∇·v
                                 cgx = vos_[kk] * gw * dx
                                 cgy = vos_[kk] * gw * dy
@@ -353,7 +366,7 @@ def pair_pass(sw: PairSwitches):
                                     q = h - r
                                     q = q if q > 0.0 else 0.0
                                     fv = _muller_viscosity(mj, cl, inside, q, irhoi, irs_[kk], mu)
-                                if corrected and morris:
+                                if lap_corr:
                                     vsx += fv * (vxi - vxs_[kk])
                                     vsy += fv * (vyi - vys_[kk])
                                     fvx += fv * dx
@@ -371,7 +384,7 @@ def pair_pass(sw: PairSwitches):
                                 cx_, cy_ = _concentration_gradient(vos_[kk], gw, dx, dy)
                                 gcx += cx_
                                 gcy += cy_
-                            if shift or corrected:
+                            if tensor:
                                 # Σ V_j (v_j − v_i) ⊗ ∇W_ij with the walls' ghost velocity, for ∇v
                                 vg = vos_[kk] * gw
                                 uxj = vxs_[kk] - vxi
@@ -404,24 +417,28 @@ def pair_pass(sw: PairSwitches):
             if corrected:
                 ixx, ixy, iyy, ok = _inverse(mxx, mxy, myy)
                 ok = ok and bulk
-                if ok and (shift or accel):
+                if div_only:
+                    # not next to a wall, nor where M_i is far from isotropic (terms/correction.py)
+                    ok = ok and wnb == 0.0 and (mxx * myy - mxy * mxy) > ISO * 0.25 * (mxx + myy) ** 2
+                if ok and tensor:
                     # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
                     txx, txy = ixx * txx + ixy * txy, ixy * txx + iyy * txy
                     tyx, tyy = ixx * tyx + ixy * tyy, ixy * tyx + iyy * tyy
-                if ok and cont and grad_corr:
+                if ok and div_corr:
                     div = -(cxx * ixx + cxy * ixy + cyx * ixy + cyy * iyy)
             if accel:
-                if corrected:
+                if grad_corr or lap_corr:
                     if ok:
                         if grad_corr:
                             ax -= irhoi * (ixx * dpx + ixy * dpy)
                             ay -= irhoi * (ixy * dpx + iyy * dpy)
-                        # Morris's sum less its first-order term (x_ij·∇v_i), renormalised by
-                        # its own value for |x|²/2 (whose Laplacian is 2): −Σ f_ij r² ρ_i/(2μ),
-                        # so that its 0.01 ĥ² regularisation is compensated too.
-                        lap = -2.0 * two_mu * irhoi / fr2 if fr2 < 0.0 else 1.0
-                        ax += lap * (vsx - fvx * txx - fvy * txy)
-                        ay += lap * (vsy - fvx * tyx - fvy * tyy)
+                        if lap_corr:
+                            # Morris's sum less its first-order term (x_ij·∇v_i), renormalised by
+                            # its own value for |x|²/2 (whose Laplacian is 2): −Σ f_ij r² ρ_i/(2μ),
+                            # so that its 0.01 ĥ² regularisation is compensated too.
+                            lap = -2.0 * two_mu * irhoi / fr2 if fr2 < 0.0 else 1.0
+                            ax += lap * (vsx - fvx * txx - fvy * txy)
+                            ay += lap * (vsy - fvx * tyx - fvy * tyy)
                     else:
                         # (pmx, pmy: 0 when only the Laplacian is corrected)
                         ax += pmx + vsx

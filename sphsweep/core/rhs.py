@@ -61,6 +61,12 @@ def switches(prm) -> Switches:
     wendland = prm.kernel_shape == KERNEL_SHAPES["wendland"]
     viscosity = int(prm.viscosity_form) if prm.mu > 0.0 else 0
     corrected = int(prm.operators)
+    # The continuity's divergence alone (model.operators=divergence) is corrected where the
+    # continuity rate is computed: the rate pass with `verlet`, the force pass otherwise.
+    corrected_rate = (1 if prm.operators == OPERATORS["corrected"] else
+                      OPERATORS["divergence"] if prm.operators == OPERATORS["divergence"] else 0)
+    if corrected == OPERATORS["divergence"]:
+        corrected = OPERATORS["divergence"] if (continuity and not split) else 0
     if corrected == OPERATORS["laplacian"] and viscosity != VISCOSITY_FORMS["morris"]:
         corrected = 0  # the corrected Laplacian alone: nothing to correct without Morris's sum
     return Switches(
@@ -85,7 +91,7 @@ def switches(prm) -> Switches:
         rate=PairSwitches(accelerations=False, momentum=False, viscosity=0, av=False, rep=False,
                           continuity=True, diffusion=diffusion if split else 0, periodic=periodic,
                           wendland=wendland, shifting=False,
-                          corrected=int(prm.operators == OPERATORS["corrected"])),
+                          corrected=int(corrected_rate)),
         forcing=int(prm.forcing),
     )
 

@@ -13,6 +13,7 @@ from sphsweep.core.kernels import get_kernel
 from sphsweep.core.models import get_model, params
 from sphsweep.core.neighbours import Grid, build_grid, make_grid, pairs_brute
 from sphsweep.core.params import KERNEL_SHAPES
+from sphsweep.core import passes
 from sphsweep.core.passes import DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
 from sphsweep.core.rhs import switches
 from sphsweep.core.solver import Solver
@@ -96,8 +97,10 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     np.add.at(grad_v, i, shifting.velocity_gradient_np(m_j, rho_j, -v_ghost, grad))
     div = np.zeros(st.n)
     np.add.at(div, i, continuity.divergence_np(m_j, rho_j, v_rest, grad))
-    # corrected 1: every operator; 2: Morris's Laplacian alone (nothing without Morris's sum).
-    corrected = sw.corrected == 1 or (sw.corrected == 2 and sw.viscosity == 2)
+    # corrected 1: every operator; 2: Morris's Laplacian alone (nothing without Morris's sum); 3: the
+    # continuity's divergence alone (nothing without the continuity rate).
+    corrected = (sw.corrected == 1 or (sw.corrected == 2 and sw.viscosity == 2)
+                 or (sw.corrected == 3 and sw.continuity))
     if corrected:
         mom = np.zeros((st.n, 2, 2))
         np.add.at(mom, i, correction.moment_np(m_j, rho_j, xij, grad))
@@ -105,18 +108,22 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         np.add.at(dp, i, correction.pressure_difference_np(m_j, rho_j, st.p[i], st.p[j], grad))
         tr = np.trace(mom, axis1=1, axis2=2)
         ok = (kernel_sum >= correction.BULK) & (np.linalg.det(mom) > 1e-3 * 0.25 * tr**2) & (tr > 0)
+        if sw.corrected == 3:
+            # The divergence alone: not next to a wall, nor where M_i is far from isotropic.
+            near_wall = np.bincount(i[wall_j], minlength=st.n) > 0
+            ok &= ~near_wall & (np.linalg.det(mom) > passes.ISO * 0.25 * tr**2)
         inv_m = np.linalg.inv(np.where(ok[:, None, None], mom, np.eye(2)))
         grad_v = np.where(ok[:, None, None], np.einsum("nac,ncb->nab", grad_v, inv_m), grad_v)
         if sw.corrected == 1:
             pres = np.where(ok[:, None], -np.einsum("nab,nb->na", inv_m, dp) / st.rho[:, None], pres)
-        if sw.viscosity == 2:
+        if sw.viscosity == 2 and sw.corrected in (1, 2):
             norm = np.where(fr2 < 0, -4 * prm.mu / st.rho / np.where(fr2 < 0, fr2, -1.0), 1.0)
             consistent = (visc - np.einsum("nab,nb->na", grad_v, fvx)) * norm[:, None]
             visc = np.where(ok[:, None], consistent, visc)
         # ∇·v = tr(T M⁻¹) with the walls at rest; the pass's sum is −∇·v.
         t_rest = np.zeros((st.n, 2, 2))
         np.add.at(t_rest, i, shifting.velocity_gradient_np(m_j, rho_j, -v_rest, grad))
-        if sw.corrected == 1:
+        if sw.corrected in (1, 3):
             div = np.where(ok, -np.einsum("nab,nba->n", t_rest, inv_m), div)
     a = pres + visc
     np.add.at(a, i, acc)
@@ -172,6 +179,9 @@ SWITCHES = [
     # The corrected Laplacian alone, with the continuity rate (its divergence stays standard) and
     # shifting (its ∇v corrected): one tuple, since each costs two compiles of the suite's time.
     PairSwitches(True, True, 2, True, True, True, True, False, True, True, 2),
+    # The continuity's divergence alone in the force pass (a kick-drift integrator's; `verlet` has
+    # it in the rate pass, below), with shifting (whose ∇v it corrects too).
+    PairSwitches(True, True, 2, True, True, True, True, False, True, True, 3),
 ]
 
 
@@ -256,11 +266,13 @@ def test_force_pass_matches_the_term_twins(scene, mu, sw):
                                    atol=1e-10 * np.abs(want_gv[fl]).max())
 
 
+@pytest.mark.parametrize("corrected", [0, 3])
 @pytest.mark.parametrize("scene, mu", [("dam", 0.25), ("poiseuille", 300.0)])
-def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu):
+def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu, corrected):
     """The `verlet` integrator's density pass (the pair pass without accelerations) against the twin's
     continuity rate on a copy whose fluid was moved back by back·v (walls at rest, not moved), on
-    the grid built at the unmoved positions."""
+    the grid built at the unmoved positions; with the standard divergence and the corrected one
+    (3: wcsph's model.operators = divergence)."""
     st, domain, prm = flowing(scene, mu)
     fl = st.fluid
     # Small enough that no pair crosses the stencil's reach between the two positions.
@@ -268,8 +280,12 @@ def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu):
     moved = st.copy()
     moved.x[fl] -= back * moved.v[fl]
     periodic = domain.periodic_x or domain.periodic_y
-    sw = PairSwitches(False, True, 0, False, False, True, True, periodic, True, False)
+    sw = PairSwitches(False, True, 0, False, False, True, True, periodic, True, False, corrected)
     _, ref, _, _, _ = twin(moved, domain, prm, sw)
+    if corrected:
+        _, plain, _, _, _ = twin(moved, domain, prm, sw._replace(corrected=0))
+        # The correction is not nothing here.
+        assert np.abs(ref[fl] - plain[fl]).max() > 1e-3 * np.abs(ref[fl]).max()
     assert np.abs(ref[fl]).max() > 0
     grid = Grid(make_grid(domain, prm.h, 3 * prm.h), st.n)
     pa = st.arrays()
@@ -279,7 +295,9 @@ def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu):
     pair_pass(sw)(pa, grid.spec, grid.cell_start, grid.order, grid.cell_of, n_grid, prm, 0.0, 0.0, back)
     # The rate pass leaves the accelerations alone.
     assert np.isnan(st.a).all()
-    np.testing.assert_allclose(st.drho[fl], ref[fl], rtol=0, atol=1e-12 * np.abs(ref[fl]).max())
+    # The corrected divergence goes through M_i⁻¹: 1e-10, as the force pass's sums.
+    tol = 1e-10 if corrected else 1e-12
+    np.testing.assert_allclose(st.drho[fl], ref[fl], rtol=0, atol=tol * np.abs(ref[fl]).max())
 
 
 @pytest.mark.parametrize("kernel", ["wendland2d", "muller2d"])
@@ -327,3 +345,23 @@ def test_every_preset_and_integrator_runs_a_specialised_pass():
         assert sw.integrator == integrator
         seen.add(sw.forces)
     assert len(seen) >= 6
+
+
+def test_artificial_viscosity_share_is_what_the_viscosity_leaves():
+    """model.av_switch = viscous (terms/artificial_viscosity.py): α · max(0, 1 − ν/ν_AV) with
+    ν_AV = α c0 ĥ / 8, written here from that definition; `none` keeps α; and params() applies it
+    with the scene's c0 and ĥ = h/2 (water's α nearly whole, a Re = 100 vortex's none)."""
+    alpha, c0, hs = 0.02, 30.0, 0.02
+    nu_av = alpha * c0 * hs / 8.0
+    for frac in (0.0, 0.25, 0.5, 0.999):
+        got = artificial_viscosity.alpha_applied(alpha, 1, frac * nu_av, c0, hs)
+        assert got == pytest.approx(alpha * (1.0 - frac), rel=1e-12, abs=1e-15)
+    assert artificial_viscosity.alpha_applied(alpha, 1, 2.0 * nu_av, c0, hs) == 0.0
+    assert artificial_viscosity.alpha_applied(alpha, 0, 2.0 * nu_av, c0, hs) == alpha
+    model = get_model("wcsph").with_(av_switch="viscous")
+    for mu in (1e-3, 0.25, 2.5):
+        prm = params(model, dx=DX, mu=mu, domain=BOX, expected_speed=2.0)
+        share = max(0.0, 1.0 - (mu / model.rho0) / (model.av_alpha * prm.c0 * (prm.h / 2) / 8))
+        assert prm.av_alpha == pytest.approx(model.av_alpha * share, rel=1e-12, abs=1e-15)
+        assert params(model.with_(av_switch="none"), dx=DX, mu=mu, domain=BOX,
+                      expected_speed=2.0).av_alpha == model.av_alpha

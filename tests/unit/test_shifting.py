@@ -10,8 +10,14 @@ from sphsweep.scenes import get_scene
 
 
 def taylor_green(shifting, n=2500):
-    """The kinetic-energy decay-rate error of taylor_green (Re = 100, 1 L/U) at n particles."""
-    model = get_model("wcsph").with_(shifting=shifting)
+    """The kinetic-energy decay-rate error of taylor_green (Re = 100, 1 L/U) at n particles, for
+    wcsph with model.shifting."""
+    return vortex(get_model("wcsph").with_(shifting=shifting), n)[1]
+
+
+def vortex(model, n):
+    """(case, kinetic-energy decay-rate error) of taylor_green (Re = 100, 1 L/U) for model at n
+    particles."""
     scene = get_scene("taylor_green")
     case = scene.build(model, scene.default_viscosity(model, n_particles=n), n_particles=n)
     s = Solver(case.particles, case.domain, case.params, case.emitters)
@@ -22,7 +28,7 @@ def taylor_green(shifting, n=2500):
         records.append(sample(solver, case))
 
     assert s.run(case.end_time, [observe], case.output_every).status == "completed"
-    return case.summarize(np.array(times), records, case)["ke_decay_rate_error"]
+    return case, case.summarize(np.array(times), records, case)["ke_decay_rate_error"]
 
 
 def test_shifting_brings_the_vortex_decay_closer_to_the_exact_one():
@@ -32,3 +38,16 @@ def test_shifting_brings_the_vortex_decay_closer_to_the_exact_one():
     # 2.95). Both are still far from the 2 % issue 15 asks: shifting alone is not the cure.
     off, on = taylor_green(0.0), taylor_green(2.0)
     assert on < 0.6 * off, (off, on)
+
+
+def test_the_corrected_divergence_meets_the_vortex_decay_target():
+    # +solver=wcsph_divergence (model.operators=divergence, model.av_switch=viscous): with the
+    # continuity's divergence corrected the box's mean pressure no longer rises on the strained
+    # arrangement, and without the artificial term's 7.5 % of extra viscosity the vortex decays
+    # within 0.85 % of the exact rate at 50 × 50 (measured; wcsph's default 0.85, issue 15's target
+    # 2 %). 1.2 % holds the measured level; the divergence alone (α whole) gives 4.5 %, the
+    # standard divergence with the share 79 %.
+    case, err = vortex(get_model("wcsph").with_(operators="divergence", av_switch="viscous"), 2500)
+    # the artificial term is off: this viscosity is 13 × its ν_AV
+    assert case.params.av_alpha == 0.0
+    assert err < 0.012, err

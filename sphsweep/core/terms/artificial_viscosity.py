@@ -5,11 +5,31 @@
 
 with ĥ = h/2 the smoothing length (our h is the support radius) and c0 the sound speed. Walls are at
 rest here (their stored velocity is the viscous term's ghost). Notes: α ≈ 0.01–0.1; 0 skips the term.
+
+Its share (model.av_switch): in the continuum limit the term is a viscosity ν_AV = α c0 ĥ / 8 in 2D
+(α c ĥ / (2(d + 2)) in d dimensions; Monaghan 2005, Rep. Prog. Phys. 68, 1703). With "viscous" it supplies only what the fluid's own
+viscosity ν leaves of that, α_applied = α · max(0, 1 − ν/ν_AV) = max(0, α − 8ν/(c0 ĥ)): a fluid at
+least that viscous is damped at the kernel scale by its own viscosity (all pairs, not only the
+approaching ones), and the artificial term would only add to it. Water (ν = 10⁻⁶ m²/s) keeps 99 %
+of α in Martin & Moyce; a Taylor–Green vortex at Re = 100 keeps none, where the term had been a 7.5 %
+excess viscosity at 50 × 50 (docs/accuracy.md, "The corrected divergence and the artificial
+viscosity's share").
 """
 
 import numpy as np
 
 from ..jit import jit
+
+AV_ALL = 0
+AV_VISCOUS = 1
+
+
+def alpha_applied(alpha: float, switch: int, nu: float, c0: float, hs: float) -> float:
+    """The α the pass applies for model α, the switch code (params.AV_SWITCHES: 0 all of α, 1 what
+    the kinematic viscosity nu (m²/s) leaves), sound speed c0 (m/s) and smoothing length hs (m)."""
+    if switch == AV_ALL or alpha <= 0.0:
+        return alpha
+    return max(0.0, alpha - 8.0 * nu / (c0 * hs))
 
 
 @jit(inline="always")

@@ -1,7 +1,21 @@
 """Corrected operators in the bulk (model.operators = "corrected"): a pressure gradient exact for
 linear fields and a viscous Laplacian exact for quadratic ones, on any particle arrangement;
 model.operators = "laplacian" corrects the Laplacian alone (the momentum-form pressure gradient
-and the continuity's divergence stay standard, so nothing here acts at an impact but viscosity).
+and the continuity's divergence stay standard, so nothing here acts at an impact but viscosity);
+model.operators = "divergence" (+solver=wcsph_divergence) the continuity's divergence alone,
+
+    (∇·v)_i = tr(M_i⁻¹ Σ_j V_j (v_j − v_i) ⊗ ∇W_ij)           (exact for a linear velocity)
+
+since the standard one is tr(∇v M_i) for a linear velocity: where the particles are strained apart
+(M_i ≠ I, a Taylor–Green vortex's stagnation points) it reads a compression that is not there, and
+the density it integrates drifts (Taylor–Green 50 × 50: +2.5 % in 0.25 L/U, and its decay-rate
+error 0.854 with it against 0.0455, measured). The pressure gradient stays the momentum form.
+It is corrected in the bulk (below, BULK), and not at a particle with a wall particle in its
+support nor where M_i is far from isotropic (ISO): corrected next to the walls too, 7 of the
+stability map's 18 inviscid dam cells at safety ≤ 1 diverged (runaway speed, fluid through a wall,
+compression; measured); with the exclusions one inviscid cell of the 108 still did, which is why it
+is not wcsph's default (docs/accuracy.md, "The corrected divergence and the artificial viscosity's
+share").
 
     M_i = Σ_j V_j ∇W_ij ⊗ x_ji                       (dimensionless 2 × 2, symmetric; V = m/ρ, m²)
     ∇p_i = M_i⁻¹ Σ_j V_j (p_j − p_i) ∇W_ij           (Bonet & Lok 1999; Pa/m)
@@ -45,6 +59,12 @@ from ..jit import jit
 # the bulk's particles fall under 0.95 (none under 0.92), and each one that falls back to the
 # standard forms carries their error, which grows as 1/dx there (analysis/verification.py).
 BULK = 0.9
+# model.operators = "divergence": corrected only where det M_i > ISO (tr M_i / 2)², an eigenvalue
+# ratio under ~10 (4r/(1 + r)² = 0.33 at r = 10.1). Taylor–Green's strained arrangement needs up
+# to about that (at 0.75, a ratio of 3, its decay-rate error was 0.0996 at 50 × 50 against
+# 0.0085); in a jet that strikes a pool M_i can be far more anisotropic, and one inviscid stream of
+# the stability map ran into the compression guard at t = 2.23 s without this bound (measured).
+ISO = 0.33
 
 
 @jit(inline="always")
