@@ -180,8 +180,10 @@ SWITCHES = [
     # shifting (its ∇v corrected): one tuple, since each costs two compiles of the suite's time.
     PairSwitches(True, True, 2, True, True, True, True, False, True, True, 2),
     # The continuity's divergence alone in the force pass (a kick-drift integrator's; `verlet` has
-    # it in the rate pass, below), with shifting (whose ∇v it corrects too).
-    PairSwitches(True, True, 2, True, True, True, True, False, True, True, 3),
+    # it in the rate pass, below), with shifting (whose ∇v it corrects too): an option, not a
+    # preset's default, so its two compiles are in the slow run.
+    pytest.param(PairSwitches(True, True, 2, True, True, True, True, False, True, True, 3),
+                 marks=pytest.mark.slow),
 ]
 
 
@@ -266,7 +268,7 @@ def test_force_pass_matches_the_term_twins(scene, mu, sw):
                                    atol=1e-10 * np.abs(want_gv[fl]).max())
 
 
-@pytest.mark.parametrize("corrected", [0, 3])
+@pytest.mark.parametrize("corrected", [0, pytest.param(3, marks=pytest.mark.slow)])
 @pytest.mark.parametrize("scene, mu", [("dam", 0.25), ("poiseuille", 300.0)])
 def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu, corrected):
     """The `verlet` integrator's density pass (the pair pass without accelerations) against the twin's

@@ -2,6 +2,7 @@
 free surface left alone."""
 
 import numpy as np
+import pytest
 
 from sphsweep.core.models import get_model
 from sphsweep.core.solver import Solver
@@ -40,6 +41,7 @@ def test_shifting_brings_the_vortex_decay_closer_to_the_exact_one():
     assert on < 0.6 * off, (off, on)
 
 
+@pytest.mark.slow  # an option's own compile (about 1.5 min cold) and a 20 s run
 def test_the_corrected_divergence_meets_the_vortex_decay_target():
     # +solver=wcsph_divergence (model.operators=divergence, model.av_switch=viscous): with the
     # continuity's divergence corrected the box's mean pressure no longer rises on the strained
