@@ -51,8 +51,8 @@ _concentration_gradient = shifting.concentration_gradient
 _moment = correction.moment
 _pressure_difference = correction.pressure_difference
 _inverse = correction.inverse
+_isotropic = correction.isotropic
 BULK = correction.BULK
-ISO = correction.ISO
 SURFACE = shifting.SURFACE
 
 
@@ -149,7 +149,7 @@ def pair_pass(sw: PairSwitches):
     grad_corr = corrected == CORRECTED_ALL
     div_corr = cont and (grad_corr or corrected == CORRECTED_DIVERGENCE)
     lap_corr = accel and morris and (grad_corr or corrected == CORRECTED_LAPLACIAN)
-    # the divergence alone: not at a particle with a wall within its support
+    # the divergence alone: not next to a wall, nor where M_i is far from isotropic
     div_only = corrected == CORRECTED_DIVERGENCE
     corrected = grad_corr or div_corr or lap_corr  # M_i is summed
     # ∇v: for shifting and the corrected Laplacian.
@@ -419,7 +419,7 @@ def pair_pass(sw: PairSwitches):
                 ok = ok and bulk
                 if div_only:
                     # not next to a wall, nor where M_i is far from isotropic (terms/correction.py)
-                    ok = ok and wnb == 0.0 and (mxx * myy - mxy * mxy) > ISO * 0.25 * (mxx + myy) ** 2
+                    ok = ok and wnb == 0.0 and _isotropic(mxx, mxy, myy)
                 if ok and tensor:
                     # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
                     txx, txy = ixx * txx + ixy * txy, ixy * txx + iyy * txy

@@ -63,8 +63,7 @@ def switches(prm) -> Switches:
     corrected = int(prm.operators)
     # The continuity's divergence alone (model.operators=divergence) is corrected where the
     # continuity rate is computed: the rate pass with `verlet`, the force pass otherwise.
-    corrected_rate = (1 if prm.operators == OPERATORS["corrected"] else
-                      OPERATORS["divergence"] if prm.operators == OPERATORS["divergence"] else 0)
+    corrected_rate = corrected if corrected in (OPERATORS["corrected"], OPERATORS["divergence"]) else 0
     if corrected == OPERATORS["divergence"]:
         corrected = OPERATORS["divergence"] if (continuity and not split) else 0
     if corrected == OPERATORS["laplacian"] and viscosity != VISCOSITY_FORMS["morris"]:
@@ -91,7 +90,7 @@ def switches(prm) -> Switches:
         rate=PairSwitches(accelerations=False, momentum=False, viscosity=0, av=False, rep=False,
                           continuity=True, diffusion=diffusion if split else 0, periodic=periodic,
                           wendland=wendland, shifting=False,
-                          corrected=int(corrected_rate)),
+                          corrected=corrected_rate),
         forcing=int(prm.forcing),
     )
 

@@ -13,7 +13,6 @@ from sphsweep.core.kernels import get_kernel
 from sphsweep.core.models import get_model, params
 from sphsweep.core.neighbours import Grid, build_grid, make_grid, pairs_brute
 from sphsweep.core.params import KERNEL_SHAPES
-from sphsweep.core import passes
 from sphsweep.core.passes import DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
 from sphsweep.core.rhs import switches
 from sphsweep.core.solver import Solver
@@ -111,7 +110,7 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         if sw.corrected == 3:
             # The divergence alone: not next to a wall, nor where M_i is far from isotropic.
             near_wall = np.bincount(i[wall_j], minlength=st.n) > 0
-            ok &= ~near_wall & (np.linalg.det(mom) > passes.ISO * 0.25 * tr**2)
+            ok &= ~near_wall & (np.linalg.det(mom) > correction.ISO * 0.25 * tr**2)
         inv_m = np.linalg.inv(np.where(ok[:, None, None], mom, np.eye(2)))
         grad_v = np.where(ok[:, None, None], np.einsum("nac,ncb->nab", grad_v, inv_m), grad_v)
         if sw.corrected == 1:
@@ -274,7 +273,7 @@ def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu, corrected):
     """The `verlet` integrator's density pass (the pair pass without accelerations) against the twin's
     continuity rate on a copy whose fluid was moved back by back·v (walls at rest, not moved), on
     the grid built at the unmoved positions; with the standard divergence and the corrected one
-    (3: wcsph's model.operators = divergence)."""
+    (3: model.operators = divergence, +solver=wcsph_divergence)."""
     st, domain, prm = flowing(scene, mu)
     fl = st.fluid
     # Small enough that no pair crosses the stencil's reach between the two positions.

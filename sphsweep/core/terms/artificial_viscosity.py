@@ -19,15 +19,13 @@ viscosity's share").
 import numpy as np
 
 from ..jit import jit
-
-AV_ALL = 0
-AV_VISCOUS = 1
+from ..params import AV_SWITCHES
 
 
 def alpha_applied(alpha: float, switch: int, nu: float, c0: float, hs: float) -> float:
     """The α the pass applies for model α, the switch code (params.AV_SWITCHES: 0 all of α, 1 what
     the kinematic viscosity nu (m²/s) leaves), sound speed c0 (m/s) and smoothing length hs (m)."""
-    if switch == AV_ALL or alpha <= 0.0:
+    if switch == AV_SWITCHES["none"] or alpha <= 0.0:
         return alpha
     return max(0.0, alpha - 8.0 * nu / (c0 * hs))
 

@@ -82,6 +82,12 @@ def pressure_difference(vol, dp, gw, dx, dy):
 
 
 @jit(inline="always")
+def isotropic(mxx, mxy, myy):
+    """Whether the symmetric M is near enough isotropic for the divergence alone: det M > ISO (tr M/2)²."""
+    return (mxx * myy - mxy * mxy) > ISO * 0.25 * (mxx + myy) ** 2
+
+
+@jit(inline="always")
 def inverse(mxx, mxy, myy):
     """(xx, xy, yy) of M⁻¹ for the symmetric M, and whether M is invertible (det > 10⁻³ of tr²/4,
     its value at an isotropic support); the identity and False otherwise."""
