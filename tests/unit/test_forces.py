@@ -1,6 +1,7 @@
 """The pair passes against twins built from the terms' numpy forms (terms/*.py, with their own kernel
-constants) over a brute-force pair list, for switch tuples that cover every term and both kernel
-shapes, with wall particles and periodic axes; and momentum conservation of both pressure forms."""
+constants) over a brute-force pair list, with wall particles and periodic axes (the force pass's
+switch tuples in test_force_pass.py, on these twins); and momentum conservation of both pressure
+forms."""
 
 import itertools
 
@@ -9,10 +10,8 @@ import pytest
 
 from sphsweep.core import terms
 from sphsweep.core.eos import column_pressure_np, density_np, pressure_np
-from sphsweep.core.kernels import get_kernel
 from sphsweep.core.models import get_model, params
 from sphsweep.core.neighbours import Grid, build_grid, make_grid, pairs_brute
-from sphsweep.core.params import KERNEL_SHAPES
 from sphsweep.core.passes import DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
 from sphsweep.core.rhs import switches
 from sphsweep.core.solver import Solver
@@ -161,31 +160,6 @@ def compiled_pass(st, domain, prm, sw, g=(0.0, 0.0)):
     return st
 
 
-# Every term on and off at least once, both kernel shapes and pressure forms, all viscosities; the
-# wcsph and paper presets' own tuples are among them (the first and the last).
-SWITCHES = [
-    PairSwitches(True, True, 2, True, True, True, True, False, True, False),
-    PairSwitches(True, True, 2, True, True, False, False, False, True, True),
-    PairSwitches(True, True, 0, False, False, True, True, False, False, True),
-    PairSwitches(True, True, 0, True, True, False, False, False, True, False),
-    PairSwitches(True, False, 2, True, False, True, True, False, True, False),
-    PairSwitches(True, True, 1, False, True, True, True, False, False, False),
-    PairSwitches(True, True, 2, True, True, True, False, False, False, False),
-    PairSwitches(True, False, 1, False, False, False, False, False, False, False),
-    # The corrected operators, with and without shifting (its ∇v then corrected too).
-    PairSwitches(True, True, 2, True, True, True, True, False, True, True, 1),
-    PairSwitches(True, True, 2, False, False, True, False, False, True, False, 1),
-    # The corrected Laplacian alone, with the continuity rate (its divergence stays standard) and
-    # shifting (its ∇v corrected): one tuple, since each costs two compiles of the suite's time.
-    PairSwitches(True, True, 2, True, True, True, True, False, True, True, 2),
-    # The continuity's divergence alone in the force pass (a kick-drift integrator's; `verlet` has
-    # it in the rate pass, below), with shifting (whose ∇v it corrects too): an option, not a
-    # preset's default, so its two compiles are in the slow run.
-    pytest.param(PairSwitches(True, True, 2, True, True, True, True, False, True, True, 3),
-                 marks=pytest.mark.slow),
-]
-
-
 def test_delta_sph_less_its_hydrostatic_part_matches_its_twin():
     """model.delta_hydrostatic in the rate pass (terms/density_diffusion.py) against the twin, with
     gravity along a slant (both components) in the dam's tank with the flow under way."""
@@ -234,37 +208,6 @@ def test_delta_sph_leaves_a_column_at_rest_alone(hydrostatic):
         # of a tank at rest; the full supports in between hardly.
         assert rate[floor].max() > 0.05 * scale and rate[surface].max() > 0.05 * scale
         assert rate[bulk].max() < 0.01 * rate[floor].max()
-
-
-@pytest.mark.parametrize("scene, mu", [("dam", 0.25), ("poiseuille", 300.0)])
-@pytest.mark.parametrize("sw", SWITCHES, ids=lambda s: "".join(str(int(v)) for v in s[1:]))
-def test_force_pass_matches_the_term_twins(scene, mu, sw):
-    """In a tank with wall particles and a flow under way (every term active), and in the periodic
-    channel (minimum image, wrapped rows); the pass's `periodic` constant follows the domain."""
-    st, domain, prm = flowing(scene, mu)
-    sw = sw._replace(periodic=domain.periodic_x or domain.periodic_y)
-    if not sw.wendland:
-        # Müller's spiky gradient and Laplacian constants with the shape (the state is wcsph's).
-        cw, cg, cl = get_kernel("muller2d").coefficients(prm.h)
-        prm = prm._replace(cw=cw, cg=cg, cl=cl, kernel_shape=KERNEL_SHAPES["muller"])
-    want_a, want_drho, want_n, want_gc, want_gv = twin(st, domain, prm, sw, g=(0.0, -1.0))
-    got = compiled_pass(st, domain, prm, sw, g=(0.0, -1.0))
-    fl = st.fluid
-    assert np.abs(want_a[fl]).max() > 0
-    # Sums of ~20 terms in another order: agreement to 1e-10 of the largest contribution.
-    np.testing.assert_allclose(got.a[fl], want_a[fl], rtol=0, atol=1e-10 * np.abs(want_a[fl]).max())
-    np.testing.assert_array_equal(got.nnb[fl], want_n[fl])
-    if sw.continuity:
-        np.testing.assert_allclose(got.drho[fl], want_drho[fl], rtol=0,
-                                   atol=1e-10 * np.abs(want_drho[fl]).max())
-    if sw.shifting:
-        want = want_gc[fl]
-        moved = (np.abs(want).sum(1) > 0).sum()
-        # The dam's free surface is not shifted; the channel has none.
-        assert 0 < moved < fl.sum() if scene == "dam" else moved == fl.sum()
-        np.testing.assert_allclose(got.grad_c[fl], want, rtol=0, atol=1e-10 * np.abs(want).max())
-        np.testing.assert_allclose(got.grad_v[fl], want_gv[fl], rtol=0,
-                                   atol=1e-10 * np.abs(want_gv[fl]).max())
 
 
 @pytest.mark.parametrize("corrected", [0, pytest.param(3, marks=pytest.mark.slow)])
