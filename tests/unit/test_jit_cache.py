@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 import xarray as xr
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -31,6 +32,7 @@ def finish(proc):
     return err
 
 
+@pytest.mark.slow  # three processes, two of them compiling: 66–69 s on 2 cores, the default run's slowest
 def test_compile_then_load_gives_bit_identical_diagnostics(tmp_path):
     cache = tmp_path / "cache"
     # Two cold starts together on one empty cache folder (a parallel sweep's workers), then a

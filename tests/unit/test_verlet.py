@@ -44,6 +44,7 @@ def test_wall_bounce_creates_no_energy(speed, c0_factor):
     assert 0.9 < ratio <= 1.0, ratio
 
 
+@pytest.mark.slow  # leapfrog's own compile, 23–32 s cold on 2 cores
 def test_leapfrog_wall_bounce_gains_energy():
     # The defect `verlet` removes, shown so the test above is known to be able to fail:
     # leapfrog at safety 1 sent the 2 m/s particle back 6 % faster (19 % at 7.5 m/s).
