@@ -82,18 +82,18 @@ def test_taylor_green_early_decay():
 
 
 def test_martin_moyce_small():
-    # 288 particles to T = 3.2: the front runs ahead of the data by 10.0 % on average and 12.0 % at
-    # most over the 4 data points with T ≤ 3 (measured without the pressure clamp; 10.9 % and 13.4 %
-    # with it, at 80c435c; 13–14 % at 1,250 and 5,000),
+    # 312 particles to T = 3.2: the front runs ahead of the data by 8.19 % on average and 10.82 % at
+    # most over the 4 data points with T ≤ 3 (measured at fceb40f, h = 3 dx, no pressure clamp;
+    # 10.9 % and 13.4 % with the clamp, at 80c435c; 11–14 % at 1,250 and 5,000),
     # below Ritter's shallow-water bound 1 + 2T. The run is deterministic (the same cached machine
-    # code, the same result on 1 or 2 threads), so the margin is not for noise: 11.5 % and 13.5 %
+    # code, the same result on 1 or 2 threads), so the margin is not for noise: 9.5 % and 12 %
     # hold the measured level and fail a change that moves the front by more than ~1.5 % of its
     # position (0.06 a at T = 3) further from the data. Times are T = t √(2g/a) with the
     # model's own g, so this test cannot see g itself (tests/unit/test_si_references.py does).
     case, recs, s = run("martin_moyce", n_particles=312, duration=3.2)
     assert s["front_error_points"] >= 4
-    assert s["front_error_mean"] < 0.115
-    assert s["front_error_max"] < 0.135
+    assert s["front_error_mean"] < 0.095
+    assert s["front_error_max"] < 0.12
     T = np.array([r["t_nondim"] for r in recs])
     z = np.array([r["front_z_over_a"] for r in recs])
     late = T > 0.5
