@@ -8,6 +8,7 @@ OUT ?= outputs/fig1
 # module runs whole on one worker (--dist loadfile): its module-scoped fixtures (a sweep, a
 # recording) run once, and the numba specialisations its tests compile are compiled by one worker.
 TEST_JOBS ?= 2
+XDIST := -n $(TEST_JOBS) --dist loadfile
 
 .PHONY: venv test test-slow test-slurm validate accuracy fig1 stress bench bench-speed bench-neighbours clean
 
@@ -21,7 +22,7 @@ venv: $(STAMP)
 
 ## test: create the environment, install, run the default test suite (under 10 min on 2 cores)
 test: $(STAMP)
-	$(PY) -m pytest -n $(TEST_JOBS) --dist loadfile
+	$(PY) -m pytest $(XDIST)
 
 ## test-slurm: the SLURM preset on a one-node SLURM this machine starts (tests/pipeline/test_slurm.py).
 ##   Needs root and, when SLURM is missing, apt-get (Debian/Ubuntu): it installs slurmctld, slurmd,
@@ -38,11 +39,11 @@ test-slurm: $(STAMP)
 
 ## validate: the slow validation suite
 validate: $(STAMP)
-	$(PY) -m pytest -m validation -n $(TEST_JOBS) --dist loadfile
+	$(PY) -m pytest -m validation $(XDIST)
 
 ## test-slow: the tests kept out of the default run for their time (pytest -m slow; CI runs them after make test)
 test-slow: $(STAMP)
-	$(PY) -m pytest -m slow -n $(TEST_JOBS) --dist loadfile
+	$(PY) -m pytest -m slow $(XDIST)
 
 ## accuracy: resolution ladders of the validation scenes, both models (docs/accuracy.md)
 accuracy: $(STAMP)

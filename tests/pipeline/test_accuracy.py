@@ -12,7 +12,7 @@ import xarray as xr
 
 # 84 s of the default run's ~9.5 min on 2 cores with a cold numba cache (the driver's
 # subprocesses compile their own solver), the slowest default test: behind `slow` since the
-# default run neared its 10 minutes (`pytest -m slow`; make accuracy runs the driver in full).
+# default run neared its 10 minutes (`make test-slow`; make accuracy runs the driver in full).
 @pytest.mark.slow
 def test_accuracy_driver_quick(tmp_path):
     out = tmp_path / "acc"

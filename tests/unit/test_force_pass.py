@@ -28,7 +28,7 @@ SWITCHES = [
     # shifting (its ∇v corrected): one tuple, since each costs two compiles of the suite's time.
     PairSwitches(True, True, 2, True, True, True, True, False, True, True, 2),
     # The continuity's divergence alone in the force pass (a kick-drift integrator's; `verlet` has
-    # it in the rate pass, below), with shifting (whose ∇v it corrects too): an option, not a
+    # it in the rate pass, test_forces.py), with shifting (whose ∇v it corrects too): an option, not a
     # preset's default, so its two compiles are in the slow run.
     pytest.param(PairSwitches(True, True, 2, True, True, True, True, False, True, True, 3),
                  marks=pytest.mark.slow),
