@@ -76,6 +76,10 @@ class PairSwitches(NamedTuple):
     # (CORRECTED_LAPLACIAN), 3 the continuity's divergence alone (CORRECTED_DIVERGENCE); the rate
     # pass takes 1, 3 or 0.
     corrected: int = 0
+    # The force pass keeps the Shepard sum in pa.shepard (for the divergence alone's test of the
+    # neighbours' supports, passes.pair_pass); it does whenever shifting or a corrected operator
+    # computes it anyway.
+    surface: bool = False
 
 
 @pjit
@@ -141,7 +145,7 @@ def pair_pass(sw: PairSwitches):
     but not found by the stencil lies within 0.04 h of the kernel's edge, where Wendland's
     (h − r)³ gradient is under 10⁻⁴ of its peak.
     """
-    accel, momentum, visc, av, rep, cont, diffusion, periodic, wendland, shift, corrected = sw
+    accel, momentum, visc, av, rep, cont, diffusion, periodic, wendland, shift, corrected, surface = sw
     hydrostatic = diffusion == DIFFUSION_HYDROSTATIC
     morris = visc == VISC_MORRIS
     # What is corrected: the pressure gradient (with the divergence and the Laplacian), the
@@ -155,7 +159,7 @@ def pair_pass(sw: PairSwitches):
     # ∇v: for shifting and the corrected Laplacian.
     tensor = shift or lap_corr
     # The Shepard sum marks the free surface for shifting and for the corrected operators.
-    shepard = shift or corrected
+    shepard = shift or corrected or (surface and accel)
     pad = not periodic
     # A closed x axis has one range per stencil row; a loop over two would keep LLVM from
     # vectorising the inner loop.
@@ -169,6 +173,9 @@ def pair_pass(sw: PairSwitches):
         x, v, a, rho, drho, p, mass, kind, nnb = pa.x, pa.v, pa.a, pa.rho, pa.drho, pa.p, pa.mass, pa.kind, pa.nnb
         grad_c = pa.grad_c
         grad_v = pa.grad_v
+        # Stored through a local name: a store through the tuple (pa.shepard[i] = …) inside a prange
+        # is dropped without a word (numba issues 7135 and 10338, open; measured here too).
+        shepard_out = pa.shepard
         cw = prm.cw
         h = prm.h
         h2 = h * h
@@ -201,6 +208,7 @@ def pair_pass(sw: PairSwitches):
         rhs = np.empty(m)
         vos = np.empty(m)  # m/ρ
         fls = np.empty(m)  # 1 for fluid, 0 for wall
+        sps = np.empty(m if div_only else 0)  # the Shepard sum of the last force pass
         ms = np.empty(mf)
         prs = np.empty(mf)  # p/ρ²
         pps = np.empty(mf)  # p
@@ -225,6 +233,8 @@ def pair_pass(sw: PairSwitches):
             if cont or shepard:
                 vos[k] = mass[j] / r
             fls[k] = f
+            if div_only:
+                sps[k] = pa.shepard[j]
             if accel:
                 ir = 1.0 / r
                 ms[k] = mass[j]
@@ -286,6 +296,7 @@ def pair_pass(sw: PairSwitches):
             dif = 0.0
             cnt = 0.0
             wnb = 0.0
+            smin = 1.0
             cx, cy = cell_coords(cell_of[i], g)
             for row in range(-1, 2):
                 for part in range(parts):
@@ -334,6 +345,8 @@ def pair_pass(sw: PairSwitches):
                             myy += myy_
                             if div_only:
                                 wnb += inside * (1.0 - fj)
+                                sj = sps[s + kk] if inside > 0.0 else 1.0
+                                smin = sj if sj < smin else smin
                             if div_corr:
                                 # Σ V_j (v_j − v_i) ⊗ ∇W_ij with the walls at rest, for ∇·v
                                 cgx = vos_[kk] * gw * dx
@@ -406,6 +419,7 @@ def pair_pass(sw: PairSwitches):
             full = True
             bulk = False
             ok = False
+            kernel_sum = 1.0
             ixx = 1.0
             ixy = 0.0
             iyy = 1.0
@@ -419,7 +433,7 @@ def pair_pass(sw: PairSwitches):
                 ok = ok and bulk
                 if div_only:
                     # not next to a wall, nor where M_i is far from isotropic (terms/correction.py)
-                    ok = ok and wnb == 0.0 and _isotropic(mxx, mxy, myy)
+                    ok = ok and wnb == 0.0 and _isotropic(mxx, mxy, myy) and smin >= BULK
                 if ok and tensor:
                     # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
                     txx, txy = ixx * txx + ixy * txy, ixy * txx + iyy * txy
@@ -446,6 +460,8 @@ def pair_pass(sw: PairSwitches):
                 a[i, 0] = ax + gx
                 a[i, 1] = ay + gy
                 nnb[i] = int(cnt)
+                if shepard:
+                    shepard_out[i] = kernel_sum
                 if shift:
                     grad_v[i, 0] = txx if full else 0.0
                     grad_v[i, 1] = txy if full else 0.0

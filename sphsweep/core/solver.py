@@ -150,7 +150,7 @@ def reorder(pa, order, n_grid):
     for k in range(n):
         for c in range(4):
             pa.grad_v[k, c] = tmp4[perm[k], c]
-    for arr in (pa.rho, pa.drho, pa.p, pa.mass):
+    for arr in (pa.rho, pa.drho, pa.p, pa.mass, pa.shepard):
         tmp = arr.copy()
         for k in range(n):
             arr[k] = tmp[perm[k]]

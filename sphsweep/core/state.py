@@ -60,6 +60,7 @@ class ParticleArrays(NamedTuple):
     x_prev: np.ndarray
     grad_c: np.ndarray
     grad_v: np.ndarray
+    shepard: np.ndarray
 
 
 @dataclass
@@ -86,6 +87,9 @@ class Particles:
     grad_v  (N, 4) float64  ∇v at the last force evaluation, (∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y) (1/s), with
                             which shifting moves a particle's velocity along with it (v += δr·∇v);
                             0 where shifting is off or at a free surface
+    shepard (N,)   float64  the kernel sum Σ_j V_j W_ij, self included, at the last force evaluation
+                            (dimensionless; 1 in a full support, less where it is cut by a free
+                            surface); 1 where no pass computes it (passes.pair_pass: which do)
     """
 
     x: np.ndarray
@@ -102,6 +106,7 @@ class Particles:
     x_prev: np.ndarray = field(default=None)
     grad_c: np.ndarray = field(default=None)
     grad_v: np.ndarray = field(default=None)
+    shepard: np.ndarray = field(default=None)
 
     def __post_init__(self):
         self.x = np.ascontiguousarray(self.x, dtype=np.float64).reshape(-1, 2)
@@ -121,6 +126,8 @@ class Particles:
                        else np.ascontiguousarray(self.grad_c, np.float64).reshape(n, 2))
         self.grad_v = (np.zeros((n, 4)) if self.grad_v is None
                        else np.ascontiguousarray(self.grad_v, np.float64).reshape(n, 4))
+        self.shepard = (np.ones(n) if self.shepard is None
+                        else np.ascontiguousarray(self.shepard, np.float64).reshape(n))
 
     @property
     def n(self) -> int:
@@ -141,7 +148,7 @@ class Particles:
         """The arrays as a `ParticleArrays` tuple (views, not copies)."""
         return ParticleArrays(self.x, self.v, self.a, self.rho, self.drho, self.p, self.mass,
                               self.kind, self.active, self.pid, self.nnb, self.x_prev, self.grad_c,
-                              self.grad_v)
+                              self.grad_v, self.shepard)
 
     def copy(self) -> "Particles":
         """A deep copy."""

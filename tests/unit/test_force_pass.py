@@ -64,3 +64,26 @@ def test_force_pass_matches_the_term_twins(scene, mu, sw):
         np.testing.assert_allclose(got.grad_c[fl], want, rtol=0, atol=1e-10 * np.abs(want).max())
         np.testing.assert_allclose(got.grad_v[fl], want_gv[fl], rtol=0,
                                    atol=1e-10 * np.abs(want_gv[fl]).max())
+
+
+def test_force_pass_keeps_the_kernel_sum():
+    """The force pass keeps each fluid particle's Shepard sum Σ_j V_j W_ij (self included) in
+    pa.shepard, which the divergence alone reads for its neighbours (passes.pair_pass): the
+    twin's sum over the brute-force pair list, in the dam with its free surface and walls. (A store
+    through the tuple, pa.shepard[i] = …, inside numba's prange was dropped without a word: the
+    pass stores through a local name.)"""
+    from sphsweep.core import terms
+    from sphsweep.core.neighbours import pairs_brute
+
+    st, domain, prm = flowing("dam", 0.25)
+    sw = PairSwitches(True, True, 2, True, True, False, False, False, True, True)
+    ij = pairs_brute(st.x, st.active, domain, prm.h)
+    i, j = ij[:, 0], ij[:, 1]
+    want = st.mass / st.rho * terms.wendland_np(0.0, prm.h)
+    np.add.at(want, i, st.mass[j] / st.rho[j] * terms.wendland_np(np.linalg.norm(st.x[i] - st.x[j], axis=1), prm.h))
+    st.shepard[:] = np.nan
+    got = compiled_pass(st, domain, prm, sw, g=(0.0, -1.0))
+    fl = st.fluid
+    # A free surface: some supports cut, most full.
+    assert (want[fl] < 0.9).sum() > 10 and np.median(want[fl]) > 0.95
+    np.testing.assert_allclose(got.shepard[fl], want[fl], rtol=1e-12)
