@@ -25,11 +25,11 @@ gamma: 7.0                  # Tait exponent
 clamp_pressure: false       # true: no negative pressure (off: models.py, why)
 wall_repulsion: 0.1         # wall contact force K / c0^2
 av_alpha: 0.02              # Monaghan artificial viscosity alpha
-av_switch: none             # none | viscous: the artificial viscosity adds only what the fluid's own viscosity leaves (terms/artificial_viscosity.py)
+av_switch: viscous          # none | viscous: the artificial viscosity adds only what the fluid's own viscosity leaves (terms/artificial_viscosity.py)
 delta: 0.1                  # delta-SPH density diffusion
 delta_hydrostatic: true     # delta-SPH leaves the hydrostatic density difference alone (Fourtakis 2019); terms/density_diffusion.py
 shifting: 2.0               # particle shifting A (delta+-SPH's 2; 0 = off; terms/shifting.py)
-operators: standard         # standard | corrected (bulk pressure gradient, divergence, Laplacian) | laplacian (the Laplacian alone) | divergence (the continuity's divergence alone); terms/correction.py
+operators: divergence       # standard | corrected (bulk pressure gradient, divergence, Laplacian) | laplacian (the Laplacian alone) | divergence (the continuity's divergence alone); terms/correction.py
 no_slip: true               # wall particles carry the mirrored velocity
 wall_damp: 0.0              # clamp_damp only
 floor_damp: 0.0             # clamp_damp only

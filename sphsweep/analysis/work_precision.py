@@ -18,7 +18,7 @@ from .accuracy import TARGETS
 
 # The dataset's order along scene and solver (conf/experiment/work_precision.yaml's sweep).
 SCENES = ("martin_moyce", "taylor_green", "hydrostatic")
-SOLVERS = ("wcsph", "wcsph_safety05", "wcsph_safety2", "wcsph_spiky", "wcsph_muller_pressure",
+SOLVERS = ("wcsph", "wcsph_standard", "wcsph_safety05", "wcsph_safety2", "wcsph_spiky", "wcsph_muller_pressure",
            "wcsph_leapfrog", "wcsph_symplectic", "wcsph_h25", "wcsph_noshift", "wcsph_laplacian",
            "wcsph_corrected", "paper", "paper_safety05", "paper_report3d")
 
@@ -141,8 +141,9 @@ def default_axes() -> tuple:
         (f"step: safety {m.safety:g} (CFL number {m.cfl:g})", ("wcsph_safety05", "wcsph_safety2")),
         (f"integrator: {m.integrator}", ("wcsph_leapfrog", "wcsph_symplectic")),
         (f"h/dx: {m.h_over_dx:g}", ("wcsph_h25",)),
-        (f"shifting: {shifting}, {m.operators} operators", ("wcsph_noshift", "wcsph_laplacian",
-                                                                 "wcsph_corrected")),
+        (f"operators: {m.operators}, artificial viscosity: {m.av_switch}",
+         ("wcsph_standard", "wcsph_laplacian", "wcsph_corrected")),
+        (f"shifting: {shifting}", ("wcsph_noshift",)),
     )
 
 

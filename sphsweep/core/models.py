@@ -77,9 +77,9 @@ class Model:
     # α (Martin & Moyce), the Fig. 1 cases at μ = 0.25 Pa·s 87–89 %, at μ = 2.5 Pa·s, Taylor–Green,
     # Poiseuille and the manufactured flows none. With the corrected divergence (below) it takes
     # Taylor–Green's decay-rate error from 0.0455 to 0.0071 at 50 × 50 (the term had been an 8 %
-    # excess viscosity there). Not the default, with that divergence (+solver=wcsph_divergence;
-    # docs/accuracy.md, "The corrected divergence and the artificial viscosity's share").
-    av_switch: str = "none"
+    # excess viscosity there). The default, with that divergence, since 2026-12-22 (docs/accuracy.md,
+    # "The corrected divergence by default"; +solver=wcsph_standard is the standard pair).
+    av_switch: str = "viscous"
     delta: float = 0.1  # δ-SPH (Molteni & Colagrossi 2009; 0.1 is the usual value)
     # δ-SPH without the hydrostatic density difference (Fourtakis et al. 2019; terms/density_diffusion.py):
     # Molteni & Colagrossi's term diffuses the column's own density gradient where a kernel support is
@@ -101,10 +101,13 @@ class Model:
     # tr(∇v M) ≠ 0 where M ≠ I, so a Taylor–Green vortex's density (and mean pressure) rose by 2.5 %
     # in 0.25 L/U, 5 × its dynamic pressure, and the momentum form turned that into noise: the
     # decay-rate error 0.854 → 0.0455 at 50 × 50 (AV kept), the manufactured flows 1.5–6 × lower.
-    # Not the default: in the stability map at safety ≤ 1 one inviscid cell of 108 diverged with
-    # each of the two variants measured (a stream into its pool, a dam against its wall), where the
-    # standard divergence holds all 108 (+solver=wcsph_divergence).
-    operators: str = "standard"
+    # The default since 2026-12-22, with the viscous share above: Taylor–Green within 1.9 / 0.86 /
+    # 0.11 % at 25² / 50² / 100² (0.49 / 0.85 / 0.30 standard), the manufactured flows 1.6–2.5 ×
+    # lower, Martin & Moyce's front 0.1–0.3 points nearer the data, the tank and Poiseuille 3 % and
+    # 8 % above the standard's (0.536 % at 40 × 40, 1.17 % at 20 across), the stability map 108 of 108 at safety ≤ 1 once it is also kept away from a cut
+    # support (terms/correction.py; each variant before lost one inviscid cell of the 108)
+    # (docs/accuracy.md, "The corrected divergence by default"; +solver=wcsph_standard: the standard).
+    operators: str = "divergence"
     no_slip: bool = True
     wall_damp: float = 0.0
     floor_damp: float = 0.0
@@ -168,6 +171,8 @@ MODELS: dict[str, Model] = {
         gas_k=5.0 / 1000.0,  # Table 1: k = width/1000
         clamp_pressure=False,
         av_alpha=0.0,
+        av_switch="none",
+        operators="standard",  # the report's sums as printed
         wall_repulsion=0.0,
         delta=0.0,
         delta_hydrostatic=False,  # no δ-SPH

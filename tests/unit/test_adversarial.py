@@ -212,10 +212,13 @@ def test_particles_started_in_the_wall_paper_trip_the_energy_guard():
 def test_all_in_one_cell_wcsph_blows_up_within_two_steps():
     # 200 particles within 1e-3 dx of one point. The continuity density starts from the
     # lattice's hydrostatic values, so the start looks sound to the guards; the pile's pair terms
-    # (r ≪ dx) then compress it and fling particles out within two steps: the compression guard
-    # (ρ > 1.3 ρ0) stops it after the first (measured at CFL 0.5 with the compressed sound speed;
-    # at 0.375 with c0 the state at the stop tripped the speed guard (speed > c0) too, which the
-    # scan reports first). Either way it is stopped, not run to the end.
+    # (r ≪ dx) then fling particles out within two steps. With the standard divergence the pile
+    # compressed and the compression guard (ρ > 1.3 ρ0) stopped it after the first step (measured
+    # at CFL 0.5 with the compressed sound speed; at 0.375 with c0 the speed guard too, which the
+    # scan reports first). With the corrected divergence (the default since 2026-12-22) the pile's
+    # M_i is nearly zero, its inverse makes the divergence huge, and the first step flings the
+    # particles out at 150 × c0 with densities from −294 to 442 kg/m³ (measured): the speed guard
+    # stops it. Either way it is stopped, not run to the end.
     case = build("wcsph")
     one_cell(case)
     s, res, r = run(case)
@@ -226,7 +229,7 @@ def test_all_in_one_cell_wcsph_blows_up_within_two_steps():
         assert speed > case.params.c0
     else:
         assert "compression" in res.reason, res
-    assert s.state.rho[f].max() > 1.3 * case.params.rho0
+        assert s.state.rho[f].max() > 1.3 * case.params.rho0
 
 
 def test_all_in_one_cell_paper_trips_the_compression_guard_at_once():

@@ -107,9 +107,11 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         tr = np.trace(mom, axis1=1, axis2=2)
         ok = (kernel_sum >= correction.BULK) & (np.linalg.det(mom) > 1e-3 * 0.25 * tr**2) & (tr > 0)
         if sw.corrected == 3:
-            # The divergence alone: not next to a wall, nor where M_i is far from isotropic.
+            # The divergence alone: not next to a wall, nor where M_i is far from isotropic, nor
+            # where a neighbour's support was cut at the last force evaluation (st.shepard).
             near_wall = np.bincount(i[wall_j], minlength=st.n) > 0
-            ok &= ~near_wall & (np.linalg.det(mom) > correction.ISO * 0.25 * tr**2)
+            near_surface = np.bincount(i[st.shepard[j] < correction.BULK], minlength=st.n) > 0
+            ok &= ~near_wall & ~near_surface & (np.linalg.det(mom) > correction.ISO * 0.25 * tr**2)
         inv_m = np.linalg.inv(np.where(ok[:, None, None], mom, np.eye(2)))
         grad_v = np.where(ok[:, None, None], np.einsum("nac,ncb->nab", grad_v, inv_m), grad_v)
         if sw.corrected == 1:
@@ -210,13 +212,15 @@ def test_delta_sph_leaves_a_column_at_rest_alone(hydrostatic):
         assert rate[bulk].max() < 0.01 * rate[floor].max()
 
 
-@pytest.mark.parametrize("corrected", [0, pytest.param(3, marks=pytest.mark.slow)])
+# 3 is wcsph's default (model.operators = divergence); the standard divergence's compiles are in the
+# slow run.
+@pytest.mark.parametrize("corrected", [pytest.param(0, marks=pytest.mark.slow), 3])
 @pytest.mark.parametrize("scene, mu", [("dam", 0.25), ("poiseuille", 300.0)])
 def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu, corrected):
     """The `verlet` integrator's density pass (the pair pass without accelerations) against the twin's
     continuity rate on a copy whose fluid was moved back by back·v (walls at rest, not moved), on
-    the grid built at the unmoved positions; with the standard divergence and the corrected one
-    (3: model.operators = divergence, +solver=wcsph_divergence)."""
+    the grid built at the unmoved positions; with the corrected divergence (3: model.operators =
+    divergence, the default) and the standard one (+solver=wcsph_standard)."""
     st, domain, prm = flowing(scene, mu)
     fl = st.fluid
     # Small enough that no pair crosses the stencil's reach between the two positions.
@@ -230,6 +234,13 @@ def test_rate_pass_is_the_continuity_twin_at_the_midpoint(scene, mu, corrected):
         _, plain, _, _, _ = twin(moved, domain, prm, sw._replace(corrected=0))
         # The correction is not nothing here.
         assert np.abs(ref[fl] - plain[fl]).max() > 1e-3 * np.abs(ref[fl]).max()
+        if scene == "dam":
+            # Nor is the test of the neighbours' supports: with every support taken as full, more
+            # particles near the free surface are corrected.
+            full = moved.copy()
+            full.shepard[:] = 1.0
+            _, unbounded, _, _, _ = twin(full, domain, prm, sw)
+            assert np.abs(ref[fl] - unbounded[fl]).max() > 1e-3 * np.abs(ref[fl]).max()
     assert np.abs(ref[fl]).max() > 0
     grid = Grid(make_grid(domain, prm.h, 3 * prm.h), st.n)
     pa = st.arrays()

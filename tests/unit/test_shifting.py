@@ -12,8 +12,9 @@ from sphsweep.scenes import get_scene
 
 def taylor_green(shifting, n=2500):
     """The kinetic-energy decay-rate error of taylor_green (Re = 100, 1 L/U) at n particles, for
-    wcsph with model.shifting."""
-    return vortex(get_model("wcsph").with_(shifting=shifting), n)[1]
+    wcsph with the standard divergence and artificial viscosity (+solver=wcsph_standard) and
+    model.shifting."""
+    return vortex(get_model("wcsph").with_(operators="standard", av_switch="none", shifting=shifting), n)[1]
 
 
 def vortex(model, n):
@@ -32,8 +33,9 @@ def vortex(model, n):
     return case, case.summarize(np.array(times), records, case)["ke_decay_rate_error"]
 
 
+@pytest.mark.slow  # the standard divergence's compiles, with and without shifting (an option's)
 def test_shifting_brings_the_vortex_decay_closer_to_the_exact_one():
-    # Without shifting the Lagrangian lattice comes apart at the stagnation points and the vortex
+    # With the standard divergence (wcsph's default until 2026-12-22): without shifting the Lagrangian lattice comes apart at the stagnation points and the vortex
     # decays several times too fast; δ+-SPH's coefficient (A = 2) more than halves that error at
     # the scene's 50 × 50 (measured 2.83 -> 1.28; 100 × 100: 1.82 -> 0.75; 30 × 30 only 3.60 ->
     # 2.95). Both are still far from the 2 % issue 15 asks: shifting alone is not the cure.
@@ -41,15 +43,14 @@ def test_shifting_brings_the_vortex_decay_closer_to_the_exact_one():
     assert on < 0.6 * off, (off, on)
 
 
-@pytest.mark.slow  # an option's own compile (about 1.5 min cold) and a 20 s run
-def test_the_corrected_divergence_meets_the_vortex_decay_target():
-    # +solver=wcsph_divergence (model.operators=divergence, model.av_switch=viscous): with the
-    # continuity's divergence corrected the box's mean pressure no longer rises on the strained
-    # arrangement, and without the artificial term's 7.5 % of extra viscosity the vortex decays
-    # within 0.85 % of the exact rate at 50 × 50 (measured; wcsph's default 0.85, issue 15's target
-    # 2 %). 1.2 % holds the measured level; the divergence alone (α whole) gives 4.5 %, the
+def test_the_default_meets_the_vortex_decay_target():
+    # wcsph's default (model.operators=divergence, model.av_switch=viscous): with the continuity's
+    # divergence corrected the box's mean pressure no longer rises on the strained arrangement, and
+    # without the artificial term's 7.5 % of extra viscosity the vortex decays within 0.86 % of the
+    # exact rate at 50 × 50 (measured; the standard divergence with the whole term 0.85, issue 15's
+    # target 2 %). 1.2 % holds the measured level; the divergence alone (α whole) gives 4.5 %, the
     # standard divergence with the share 79 %.
-    case, err = vortex(get_model("wcsph").with_(operators="divergence", av_switch="viscous"), 2500)
+    case, err = vortex(get_model("wcsph"), 2500)
     # the artificial term is off: this viscosity is 13 × its ν_AV
     assert case.params.av_alpha == 0.0
     assert err < 0.012, err

@@ -58,9 +58,10 @@ def test_hydrostatic_small():
 
 
 def test_poiseuille_small():
-    # 10 across, to t = L²/ν, at wcsph's h = 3 dx: the start-up profiles within 1.66 % of u_max,
-    # the steady one within 1.55 %, its centre 0.44 % slow (measured; 1.08 % and 1.1 % fast at 20
-    # across). At h = 2.5 dx, wcsph's until the change to 3, the steady profile was 3.1–4.3 % too
+    # 10 across, to t = L²/ν, at wcsph's h = 3 dx: the start-up profiles within 1.63 % of u_max,
+    # the steady one within 1.50 %, its centre 0.28 % slow (measured 2026-12-22, the corrected
+    # divergence by default; 1.66 %, 1.55 % and 0.44 % with the standard one; 1.17 % and 1.2 % fast
+    # at 20 across). At h = 2.5 dx, wcsph's until the change to 3, the steady profile was 3.1–4.3 % too
     # fast at every resolution (the Morris Laplacian's lattice sum 0.956 there, 0.984 at 3 dx).
     # 2.5 % and 2 % hold the measured level and fail the narrower kernel's error.
     case, recs, s = run("poiseuille", n_particles=100)
@@ -70,21 +71,22 @@ def test_poiseuille_small():
 
 
 def test_taylor_green_early_decay():
-    # 50 × 50 at Re = 100 over t ≤ 0.05 L/U, before the Lagrangian lattice is sheared at the
-    # vortices' stagnation points: the kinetic-energy decay rate within 4.5 % of 16π²/Re (too
-    # fast), velocity L1 error 1.03 % (measured at wcsph's h = 3 dx; at 2.5 dx 2.4 % and 1.1 %, at
-    # 25 × 25 9.9 % and 0.95 %: the wider kernel's artificial viscosity, α c0 h/2, is 1.2 × as
-    # large: the likely cause, not separated). This is the Morris viscosity in a periodic flow; the full run to t = 1 misses the
-    # target (docs/accuracy.md). 5.5 % and 1.5 % hold the measured level.
+    # 50 × 50 at Re = 100 over t ≤ 0.05 L/U: the kinetic-energy decay rate within 1.56 % of
+    # 16π²/Re, velocity L1 error 0.45 % (measured 2026-12-22 with wcsph's default, the corrected
+    # divergence and no artificial term at this viscosity; with the standard divergence and the
+    # whole term 4.5 % and 1.03 %, at h = 2.5 dx 2.4 % and 1.1 %). This is the Morris viscosity in
+    # a periodic flow; the full run to t = 1 is make accuracy's (0.86 %, docs/accuracy.md). 2 % and
+    # 0.6 % hold the measured level and fail the standard pair's.
     case, recs, s = run("taylor_green", duration=0.05, output_every=0.01)
-    assert s["ke_decay_rate_error"] < 0.055
-    assert s["velocity_l1_error_max"] < 0.015
+    assert s["ke_decay_rate_error"] < 0.02
+    assert s["velocity_l1_error_max"] < 0.006
 
 
 def test_martin_moyce_small():
-    # 312 particles to T = 3.2: the front runs ahead of the data by 8.19 % on average and 10.82 % at
-    # most over the 4 data points with T ≤ 3 (measured at fceb40f, h = 3 dx, no pressure clamp;
-    # 10.9 % and 13.4 % with the clamp, at 80c435c; 11–14 % at 1,250 and 5,000),
+    # 312 particles to T = 3.2: the front runs ahead of the data by 8.05 % on average and 10.74 % at
+    # most over the 4 data points with T ≤ 3 (measured 2026-12-22, the corrected divergence by
+    # default; 8.19 % and 10.82 % with the standard one at fceb40f, h = 3 dx, no pressure clamp;
+    # 10.9 % and 13.4 % with the clamp, at 80c435c; 11–13 % at 1,250 and 5,000),
     # below Ritter's shallow-water bound 1 + 2T. The run is deterministic (the same cached machine
     # code, the same result on 1 or 2 threads), so the margin is not for noise: 9.5 % and 12 %
     # hold the measured level and fail a change that moves the front by more than ~1.5 % of its
@@ -102,9 +104,10 @@ def test_martin_moyce_small():
 
 def test_fig1_stream_bulk_density():
     # A Fig. 1 case: single_stream, 500 particles, μ = 0.25 Pa·s, to 8 √(L/g). The 99th
-    # percentile of |ρ − ρ0|/ρ0 over the bulk: its median over the outputs 0.37 %, its peak (an
-    # impact, one output long) 3.11 %, every particle's error 3.7 % at most (measured with wcsph's
-    # defaults, `make fig1` at df83e2a; with δ-SPH as published 0.34 %, 2.50 %, 4.4 %;
+    # percentile of |ρ − ρ0|/ρ0 over the bulk: its median over the outputs 0.51 %, its peak (an
+    # impact, one output long) 3.29 %, every particle's error 3.5 % at most (measured 2026-12-22
+    # with wcsph's defaults, the corrected divergence; 0.47 %, 3.01 %, 3.1 % with the standard one;
+    # 0.37 %, 3.11 %, 3.7 % at df83e2a; with δ-SPH as published 0.34 %, 2.50 %, 4.4 %;
     # particle shifting A = 2 at CFL 0.5 with the compressed sound speed;
     # 0.38 %, 3.49 %, 3.6 % at CFL 0.375; without shifting 0.33 %, 2.13 %, 4.4 %). With the
     # pressure clamp p ≥ 0 (wcsph's default before f3c230c) they were 0.77 %, 32 % and 53 %: a
@@ -122,7 +125,8 @@ def test_fig1_stream_bulk_density():
 
 @pytest.mark.validation
 def test_martin_moyce_5000():
-    # 5,000 particles: measured 13.6 % mean (max 16.4 %) over T ≤ 3 at wcsph's h = 3 dx, the front
+    # 5,000 particles: measured 13.3 % mean (max 16.3 %) over T ≤ 3 at wcsph's h = 3 dx (13.6 % and
+    # 16.4 % with the standard divergence), the front
     # ahead of the data (no gate-release lag modelled; 13.9 % and 17.4 % at 2.5 dx, 15.5 % and 19 %
     # with the pressure clamp). 15 % and 18 % hold the level within ~1.5 points.
     case, recs, s = run("martin_moyce", n_particles=5000)
@@ -135,8 +139,8 @@ def test_a_tank_at_rest_stays_at_its_pressure():
     # lowers the floor's pressure without end: hydrostatic_error_max 0.57 % at 4, 3.5 % at 8,
     # 7.7 % at 16 √(L/g), drift −0.75 % of ρ0 g H per √(L/g) at 8 (measured; docs/accuracy.md
     # "δ-SPH and the tank at rest"; those at h = 2.5 dx; at wcsph's 3 dx 6.6 % at 8, drift −0.83 %).
-    # wcsph takes its hydrostatic part out (the default): 0.65 % at 8, 0.82 % at 16, drift +0.09 %
-    # and +0.03 % per √(L/g) (2.02 % and 2.55 % at 2.5 dx: the standard gradient's own error,
+    # wcsph takes its hydrostatic part out (the default): 0.66 % at 8, 0.84 % at 16, drift +0.09 %
+    # and +0.03 % per √(L/g) (0.65 % and 0.82 % with the standard divergence) (2.02 % and 2.55 % at 2.5 dx: the standard gradient's own error,
     # steady). Half a point between the two fails the published term's drift eight times over;
     # 0.4 % per √(L/g) fails its drift measure, half of it.
     errors, drifts = [], []
@@ -154,9 +158,9 @@ def test_a_tank_at_rest_stays_at_its_pressure():
 
 @pytest.mark.validation
 def test_hydrostatic_1600():
-    # 40 × 40 to 8 √(L/g) against the model's own column at rest: measured 0.52 % at wcsph's
-    # h = 3 dx (target 1 %; issue 15's 0.5 %), 0.28 % against ρ0 g (H − y), drift +0.04 % per
-    # √(L/g); at 2.5 dx 2.00 % (the gradient's lattice sum 0.967 there, 0.997 at 3 dx). 0.6 % and
+    # 40 × 40 to 8 √(L/g) against the model's own column at rest: measured 0.536 % at wcsph's
+    # h = 3 dx (target 1 %; issue 15's 0.5 %), 0.29 % against ρ0 g (H − y), drift +0.04 % per
+    # √(L/g) (0.52 % and 0.28 % with the standard divergence); at 2.5 dx 2.00 % (the gradient's lattice sum 0.967 there, 0.997 at 3 dx). 0.6 % and
     # 0.4 % hold it; 0.2 % per √(L/g) fails the published δ-SPH's drift (−0.52 %, its error 3.2 %).
     case, recs, s = run("hydrostatic", n_particles=1600)
     assert s["hydrostatic_error_max"] < 0.006
@@ -166,8 +170,9 @@ def test_hydrostatic_1600():
 
 @pytest.mark.validation
 def test_poiseuille_400():
-    # 20 across at wcsph's h = 3 dx (Wendland's Morris lattice sum 0.984): measured 1.08 % steady,
-    # 0.44 % in start-up; the 1 % target missed by a hair. 1.5 % and 1 % hold it; h = 2.5 dx
+    # 20 across at wcsph's h = 3 dx (Wendland's Morris lattice sum 0.984): measured 1.17 % steady,
+    # 0.49 % in start-up (1.08 % and 0.44 % with the standard divergence and the whole artificial
+    # term); the 1 % target missed by a hair. 1.5 % and 1 % hold it; h = 2.5 dx
     # (4.1 %, wcsph's until the change) fails it.
     case, recs, s = run("poiseuille")
     assert s["profile_error_steady"] < 0.015
@@ -176,5 +181,7 @@ def test_poiseuille_400():
 
 @pytest.mark.validation
 def test_taylor_green_10000_early_decay():
+    # 100 × 100 over t ≤ 0.05 L/U: measured 0.94 %, velocity L1 0.21 % (1.6 % with the standard
+    # divergence). 1.2 % holds it and fails the standard's.
     case, recs, s = run("taylor_green", n_particles=10000, duration=0.05, output_every=0.01)
-    assert s["ke_decay_rate_error"] < 0.02
+    assert s["ke_decay_rate_error"] < 0.012

@@ -2,7 +2,7 @@
 linear fields and a viscous Laplacian exact for quadratic ones, on any particle arrangement;
 model.operators = "laplacian" corrects the Laplacian alone (the momentum-form pressure gradient
 and the continuity's divergence stay standard, so nothing here acts at an impact but viscosity);
-model.operators = "divergence" (+solver=wcsph_divergence) the continuity's divergence alone,
+model.operators = "divergence" (wcsph's default since 2026-12-22) the continuity's divergence alone,
 
     (∇·v)_i = tr(M_i⁻¹ Σ_j V_j (v_j − v_i) ⊗ ∇W_ij)           (exact for a linear velocity)
 
@@ -11,11 +11,15 @@ since the standard one is tr(∇v M_i) for a linear velocity: where the particle
 the density it integrates drifts (Taylor–Green 50 × 50: +2.5 % in 0.25 L/U, and its decay-rate
 error 0.854 with it against 0.0455, measured). The pressure gradient stays the momentum form.
 It is corrected in the bulk (below, BULK), and not at a particle with a wall particle in its
-support nor where M_i is far from isotropic (ISO): corrected next to the walls too, 7 of the
-stability map's 18 inviscid dam cells at safety ≤ 1 diverged (runaway speed, fluid through a wall,
-compression; measured); with the exclusions one inviscid cell of the 108 still did, which is why it
-is not wcsph's default (docs/accuracy.md, "The corrected divergence and the artificial viscosity's
-share").
+support, nor where M_i is far from isotropic (ISO), nor where a neighbour's support was cut at the
+last force evaluation (its Shepard sum, pa.shepard, below BULK): corrected next to the walls too, 7
+of the stability map's 18 inviscid dam cells at safety ≤ 1 diverged (runaway speed, fluid through
+a wall, compression; measured); with the wall and isotropy exclusions one inviscid cell of the 108
+still did, in each of three runs a different one, each a splashed droplet's collapse. Corrected
+right up to a free surface, the runup jet of the inviscid 2,000-particle dam at c0 = 10 × its
+speed rose to 2.32 m at 6.4 m/s against the standard divergence's 1.57 m at 5.4 m/s, and shed the
+droplets; kept a neighbour's support away from it, 1.47 m at 5.4 m/s, and the map held all 108
+cells (docs/accuracy.md, "The corrected divergence by default").
 
     M_i = Σ_j V_j ∇W_ij ⊗ x_ji                       (dimensionless 2 × 2, symmetric; V = m/ρ, m²)
     ∇p_i = M_i⁻¹ Σ_j V_j (p_j − p_i) ∇W_ij           (Bonet & Lok 1999; Pa/m)
