@@ -208,7 +208,11 @@ def pair_pass(sw: PairSwitches):
         rhs = np.empty(m)
         vos = np.empty(m)  # m/ρ
         fls = np.empty(m)  # 1 for fluid, 0 for wall
-        sps = np.empty(m if div_only else 0)  # the Shepard sum of the last force pass
+        # The divergence alone: 1 for a neighbour it must not be corrected beside (a wall particle,
+        # or one whose support was cut at the last force pass), else 0; one sum of these per
+        # particle (a min over the neighbours' sums instead kept LLVM from vectorising the loop:
+        # the pass took 2.1 × as long, measured).
+        xcl = np.empty(m if div_only else 0)
         ms = np.empty(mf)
         prs = np.empty(mf)  # p/ρ²
         pps = np.empty(mf)  # p
@@ -234,7 +238,7 @@ def pair_pass(sw: PairSwitches):
                 vos[k] = mass[j] / r
             fls[k] = f
             if div_only:
-                sps[k] = pa.shepard[j]
+                xcl[k] = (1.0 - f) + (1.0 if pa.shepard[j] < BULK else 0.0)
             if accel:
                 ir = 1.0 / r
                 ms[k] = mass[j]
@@ -296,7 +300,6 @@ def pair_pass(sw: PairSwitches):
             dif = 0.0
             cnt = 0.0
             wnb = 0.0
-            smin = 1.0
             cx, cy = cell_coords(cell_of[i], g)
             for row in range(-1, 2):
                 for part in range(parts):
@@ -344,9 +347,7 @@ def pair_pass(sw: PairSwitches):
                             mxy += mxy_
                             myy += myy_
                             if div_only:
-                                wnb += inside * (1.0 - fj)
-                                sj = sps[s + kk] if inside > 0.0 else 1.0
-                                smin = sj if sj < smin else smin
+                                wnb += inside * xcl[s + kk]
                             if div_corr:
                                 # Σ V_j (v_j − v_i) ⊗ ∇W_ij with the walls at rest, for ∇·v
                                 cgx = vos_[kk] * gw * dx
@@ -432,8 +433,9 @@ def pair_pass(sw: PairSwitches):
                 ixx, ixy, iyy, ok = _inverse(mxx, mxy, myy)
                 ok = ok and bulk
                 if div_only:
-                    # not next to a wall, nor where M_i is far from isotropic (terms/correction.py)
-                    ok = ok and wnb == 0.0 and _isotropic(mxx, mxy, myy) and smin >= BULK
+                    # not next to a wall nor a cut support, nor where M_i is far from isotropic
+                    # (terms/correction.py)
+                    ok = ok and wnb == 0.0 and _isotropic(mxx, mxy, myy)
                 if ok and tensor:
                     # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
                     txx, txy = ixx * txx + ixy * txy, ixy * txx + iyy * txy
