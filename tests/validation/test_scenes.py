@@ -104,7 +104,7 @@ def test_martin_moyce_small():
 
 def test_fig1_stream_bulk_density():
     # A Fig. 1 case: single_stream, 500 particles, μ = 0.25 Pa·s, to 8 √(L/g). The 99th
-    # percentile of |ρ − ρ0|/ρ0 over the bulk: its median over the outputs 0.51 %, its peak (an
+    # percentile of |ρ − ρ0|/ρ0 over the bulk: its median over the outputs 0.46 %, its peak (an
     # impact, one output long) 3.29 %, every particle's error 3.5 % at most (measured 2026-12-22
     # with wcsph's defaults, the corrected divergence; 0.47 %, 3.01 %, 3.1 % with the standard one;
     # 0.37 %, 3.11 %, 3.7 % at df83e2a; with δ-SPH as published 0.34 %, 2.50 %, 4.4 %;
