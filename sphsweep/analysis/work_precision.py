@@ -18,8 +18,8 @@ from .accuracy import TARGETS
 
 # The dataset's order along scene and solver (conf/experiment/work_precision.yaml's sweep).
 SCENES = ("martin_moyce", "taylor_green", "hydrostatic")
-SOLVERS = ("wcsph", "wcsph_standard", "wcsph_safety05", "wcsph_safety2", "wcsph_spiky", "wcsph_muller_pressure",
-           "wcsph_leapfrog", "wcsph_symplectic", "wcsph_h25", "wcsph_noshift", "wcsph_laplacian",
+SOLVERS = ("wcsph", "wcsph_standard", "wcsph_safety05", "wcsph_safety2", "wcsph_spiky",
+           "wcsph_muller_pressure", "wcsph_leapfrog", "wcsph_symplectic", "wcsph_h25", "wcsph_noshift", "wcsph_laplacian",
            "wcsph_corrected", "paper", "paper_safety05", "paper_report3d")
 
 

@@ -104,8 +104,9 @@ class Model:
     # The default since 2026-12-22, with the viscous share above: Taylor–Green within 1.9 / 0.86 /
     # 0.11 % at 25² / 50² / 100² (0.49 / 0.85 / 0.30 standard), the manufactured flows 1.6–2.5 ×
     # lower, Martin & Moyce's front 0.1–0.3 points nearer the data, the tank and Poiseuille 3 % and
-    # 8 % above the standard's (0.536 % at 40 × 40, 1.17 % at 20 across), the stability map 108 of 108 at safety ≤ 1 once it is also kept away from a cut
-    # support (terms/correction.py; each variant before lost one inviscid cell of the 108)
+    # 8 % above the standard's (0.536 % at 40 × 40, 1.17 % at 20 across), the stability map 108 of
+    # 108 at safety ≤ 1 once it is also kept away from a cut support (terms/correction.py; each
+    # variant before lost one inviscid cell of the 108)
     # (docs/accuracy.md, "The corrected divergence by default"; +solver=wcsph_standard: the standard).
     operators: str = "divergence"
     no_slip: bool = True

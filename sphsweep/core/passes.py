@@ -173,9 +173,9 @@ def pair_pass(sw: PairSwitches):
         x, v, a, rho, drho, p, mass, kind, nnb = pa.x, pa.v, pa.a, pa.rho, pa.drho, pa.p, pa.mass, pa.kind, pa.nnb
         grad_c = pa.grad_c
         grad_v = pa.grad_v
-        # Stored through a local name: a store through the tuple (pa.shepard[i] = …) inside a prange
-        # is dropped without a word (numba issues 7135 and 10338, open; measured here too).
-        shepard_out = pa.shepard
+        # Through a local name: a store through the tuple (pa.shepard[i] = …) inside a prange is
+        # dropped without a word (numba issues 7135 and 10338, open; measured here too).
+        kernel_sums = pa.shepard
         cw = prm.cw
         h = prm.h
         h2 = h * h
@@ -238,7 +238,7 @@ def pair_pass(sw: PairSwitches):
                 vos[k] = mass[j] / r
             fls[k] = f
             if div_only:
-                xcl[k] = (1.0 - f) + (1.0 if pa.shepard[j] < BULK else 0.0)
+                xcl[k] = (1.0 - f) + (1.0 if kernel_sums[j] < BULK else 0.0)
             if accel:
                 ir = 1.0 / r
                 ms[k] = mass[j]
@@ -463,7 +463,7 @@ def pair_pass(sw: PairSwitches):
                 a[i, 1] = ay + gy
                 nnb[i] = int(cnt)
                 if shepard:
-                    shepard_out[i] = kernel_sum
+                    kernel_sums[i] = kernel_sum
                 if shift:
                     grad_v[i, 0] = txx if full else 0.0
                     grad_v[i, 1] = txy if full else 0.0

@@ -8,7 +8,7 @@ import pytest
 from sphsweep.core.kernels import get_kernel
 from sphsweep.core.params import KERNEL_SHAPES
 from sphsweep.core.passes import PairSwitches
-from tests.unit.test_forces import compiled_pass, flowing, twin
+from tests.unit.test_forces import compiled_pass, flowing, kernel_sums, pair_list, twin
 
 # Every term on and off at least once, both kernel shapes and pressure forms, all viscosities; the
 # wcsph and paper presets' own tuples are among them (the first and the last).
@@ -72,15 +72,9 @@ def test_force_pass_keeps_the_kernel_sum():
     twin's sum over the brute-force pair list, in the dam with its free surface and walls. (A store
     through the tuple, pa.shepard[i] = …, inside numba's prange was dropped without a word: the
     pass stores through a local name.)"""
-    from sphsweep.core import terms
-    from sphsweep.core.neighbours import pairs_brute
-
     st, domain, prm = flowing("dam", 0.25)
     sw = PairSwitches(True, True, 2, True, True, False, False, False, True, True)
-    ij = pairs_brute(st.x, st.active, domain, prm.h)
-    i, j = ij[:, 0], ij[:, 1]
-    want = st.mass / st.rho * terms.wendland_np(0.0, prm.h)
-    np.add.at(want, i, st.mass[j] / st.rho[j] * terms.wendland_np(np.linalg.norm(st.x[i] - st.x[j], axis=1), prm.h))
+    want = kernel_sums(st, *pair_list(st, domain, prm.h), prm)
     st.shepard[:] = np.nan
     got = compiled_pass(st, domain, prm, sw, g=(0.0, -1.0))
     fl = st.fluid

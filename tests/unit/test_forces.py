@@ -55,6 +55,14 @@ def pair_list(st, domain, h):
     return i, j, xij
 
 
+def kernel_sums(st, i, j, xij, prm, wendland=True):
+    """(N,) Σ_j V_j W_ij, self included, over the pair list (i, j, x_ij): the Shepard sum."""
+    w = terms.wendland_np if wendland else terms.poly6_np
+    out = st.mass / st.rho * w(0.0, prm.h)
+    np.add.at(out, i, st.mass[j] / st.rho[j] * w(np.linalg.norm(xij, axis=1), prm.h))
+    return out
+
+
 def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     """a (N, 2), dρ/dt (N,), neighbour counts and, with shifting, ∇C (N, 2) of the fluid from the
     terms' numpy twins."""
@@ -86,9 +94,7 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     if sw.rep:
         acc += wall_contact.repulsion_np(xij, wall_j, prm.wall_repulsion * prm.c0**2, prm.dx)
     # Full kernel support (self included): where shifting moves and the corrected operators apply.
-    w = (terms.wendland_np if sw.wendland else terms.poly6_np)
-    kernel_sum = st.mass / st.rho * w(0.0, prm.h)
-    np.add.at(kernel_sum, i, m_j / rho_j * w(np.linalg.norm(xij, axis=1), prm.h))
+    kernel_sum = kernel_sums(st, i, j, xij, prm, sw.wendland)
     full = kernel_sum >= shifting.SURFACE
     # ∇v = Σ V_j (v_j − v_i) ⊗ ∇W_ij (walls' ghost velocity), times M⁻¹ where corrected.
     grad_v = np.zeros((st.n, 2, 2))

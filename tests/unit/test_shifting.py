@@ -35,7 +35,8 @@ def vortex(model, n):
 
 @pytest.mark.slow  # the standard divergence's compiles, with and without shifting (an option's)
 def test_shifting_brings_the_vortex_decay_closer_to_the_exact_one():
-    # With the standard divergence (wcsph's default until 2026-12-22): without shifting the Lagrangian lattice comes apart at the stagnation points and the vortex
+    # With the standard divergence (wcsph's default until 2026-12-22): without shifting the
+    # Lagrangian lattice comes apart at the stagnation points and the vortex
     # decays several times too fast; δ+-SPH's coefficient (A = 2) more than halves that error at
     # the scene's 50 × 50 (measured 2.83 -> 1.28; 100 × 100: 1.82 -> 0.75; 30 × 30 only 3.60 ->
     # 2.95). Both are still far from the 2 % issue 15 asks: shifting alone is not the cure.
