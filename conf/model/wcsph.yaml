@@ -29,7 +29,7 @@ av_switch: viscous          # none | viscous: the artificial viscosity adds only
 delta: 0.1                  # delta-SPH density diffusion
 delta_hydrostatic: true     # delta-SPH leaves the hydrostatic density difference alone (Fourtakis 2019); terms/density_diffusion.py
 shifting: 2.0               # particle shifting A (delta+-SPH's 2; 0 = off; terms/shifting.py)
-operators: divergence       # standard | corrected (bulk pressure gradient, divergence, Laplacian) | laplacian (the Laplacian alone) | divergence (the continuity's divergence alone); terms/correction.py
+operators: divergence       # standard | corrected (bulk pressure gradient, divergence, Laplacian) | laplacian (the Laplacian alone) | divergence (the continuity's divergence alone) | divergence_laplacian (both of the last two); terms/correction.py
 no_slip: true               # wall particles carry the mirrored velocity
 wall_damp: 0.0              # clamp_damp only
 floor_damp: 0.0             # clamp_damp only

@@ -95,7 +95,8 @@ class Model:
     # Taylor–Green's decay-rate error 2.54 → 1.24 at 50 × 50, the manufactured flows 0.21 → 0.14,
     # the stability map still 108 of 108 at safety ≤ 1, for 11–18 % more time per particle-step.
     shifting: float = 2.0
-    # standard | corrected | laplacian | divergence: which of the bulk's operators are corrected
+    # standard | corrected | laplacian | divergence | divergence_laplacian: which of the bulk's
+    # operators are corrected
     # (terms/correction.py). divergence: the continuity equation's ∇·v alone, exact for a linear
     # velocity on any arrangement. The standard divergence of a strained arrangement is
     # tr(∇v M) ≠ 0 where M ≠ I, so a Taylor–Green vortex's density (and mean pressure) rose by 2.5 %

@@ -12,8 +12,9 @@ KERNEL_SHAPES = {"muller": 0, "wendland": 1}
 PRESSURE_FORMS = {"muller": 0, "momentum": 1}
 # standard: the pressure form and Morris's sum as they are; corrected: terms/correction.py in the
 # bulk (pressure gradient, divergence, Laplacian); laplacian: its viscous Laplacian alone;
-# divergence: the continuity equation's divergence alone.
-OPERATORS = {"standard": 0, "corrected": 1, "laplacian": 2, "divergence": 3}
+# divergence: the continuity equation's divergence alone; divergence_laplacian: both of those (the
+# pressure gradient standard).
+OPERATORS = {"standard": 0, "corrected": 1, "laplacian": 2, "divergence": 3, "divergence_laplacian": 4}
 # The artificial viscosity's share (terms/artificial_viscosity.py): all of α, or what the physical
 # viscosity leaves (viscous).
 AV_SWITCHES = {"none": 0, "viscous": 1}

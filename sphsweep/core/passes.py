@@ -35,6 +35,7 @@ VISC_MORRIS = 2
 CORRECTED_ALL = OPERATORS["corrected"]
 CORRECTED_LAPLACIAN = OPERATORS["laplacian"]
 CORRECTED_DIVERGENCE = OPERATORS["divergence"]
+CORRECTED_DIVERGENCE_LAPLACIAN = OPERATORS["divergence_laplacian"]
 
 _momentum = pressure.momentum
 _muller_pressure = pressure.muller
@@ -151,10 +152,11 @@ def pair_pass(sw: PairSwitches):
     # What is corrected: the pressure gradient (with the divergence and the Laplacian), the
     # continuity's divergence, Morris's Laplacian.
     grad_corr = corrected == CORRECTED_ALL
-    div_corr = cont and (grad_corr or corrected == CORRECTED_DIVERGENCE)
-    lap_corr = accel and morris and (grad_corr or corrected == CORRECTED_LAPLACIAN)
-    # the divergence alone: not next to a wall, nor where M_i is far from isotropic
-    div_only = corrected == CORRECTED_DIVERGENCE
+    both = corrected == CORRECTED_DIVERGENCE_LAPLACIAN
+    div_corr = cont and (grad_corr or both or corrected == CORRECTED_DIVERGENCE)
+    lap_corr = accel and morris and (grad_corr or both or corrected == CORRECTED_LAPLACIAN)
+    # the divergence without the gradient: not next to a wall, nor where M_i is far from isotropic
+    div_only = both or corrected == CORRECTED_DIVERGENCE
     corrected = grad_corr or div_corr or lap_corr  # M_i is summed
     # ∇v: for shifting and the corrected Laplacian.
     tensor = shift or lap_corr
@@ -429,14 +431,17 @@ def pair_pass(sw: PairSwitches):
                 kernel_sum = cw * (shep + vos[k] * w_self)
                 full = kernel_sum >= SURFACE
                 bulk = kernel_sum >= BULK
+            ok_lap = False
             if corrected:
                 ixx, ixy, iyy, ok = _inverse(mxx, mxy, myy)
                 ok = ok and bulk
+                # The Laplacian (and the gradient) are corrected in the whole bulk.
+                ok_lap = ok
                 if div_only:
                     # not next to a wall nor a cut support, nor where M_i is far from isotropic
                     # (terms/correction.py)
                     ok = ok and wnb == 0.0 and _isotropic(mxx, mxy, myy)
-                if ok and tensor:
+                if (ok_lap if lap_corr else ok) and tensor:
                     # ∇v = T M⁻¹ row by row (M symmetric): exact for a linear field.
                     txx, txy = ixx * txx + ixy * txy, ixy * txx + iyy * txy
                     tyx, tyy = ixx * tyx + ixy * tyy, ixy * tyx + iyy * tyy
@@ -444,7 +449,7 @@ def pair_pass(sw: PairSwitches):
                     div = -(cxx * ixx + cxy * ixy + cyx * ixy + cyy * iyy)
             if accel:
                 if grad_corr or lap_corr:
-                    if ok:
+                    if ok_lap:
                         if grad_corr:
                             ax -= irhoi * (ixx * dpx + ixy * dpy)
                             ay -= irhoi * (ixy * dpx + iyy * dpy)

@@ -63,10 +63,18 @@ def switches(prm) -> Switches:
     corrected = int(prm.operators)
     # The continuity's divergence alone (model.operators=divergence) is corrected where the
     # continuity rate is computed: the rate pass with `verlet`, the force pass otherwise.
-    corrected_rate = corrected if corrected in (OPERATORS["corrected"], OPERATORS["divergence"]) else 0
-    if corrected == OPERATORS["divergence"]:
-        corrected = OPERATORS["divergence"] if (continuity and not split) else 0
-    if corrected == OPERATORS["laplacian"] and viscosity != VISCOSITY_FORMS["morris"]:
+    # divergence_laplacian: the Laplacian in the force pass, the divergence where it is computed.
+    divergence, laplacian, both = OPERATORS["divergence"], OPERATORS["laplacian"], OPERATORS["divergence_laplacian"]
+    morris = viscosity == VISCOSITY_FORMS["morris"]
+    corrected_rate = (corrected if corrected in (OPERATORS["corrected"], divergence)
+                      else divergence if corrected == both else 0)
+    if corrected in (divergence, both):
+        in_forces = continuity and not split
+        if corrected == both and morris:
+            corrected = both if in_forces else laplacian
+        else:
+            corrected = divergence if in_forces else 0
+    if corrected == laplacian and not morris:
         corrected = 0  # the corrected Laplacian alone: nothing to correct without Morris's sum
     return Switches(
         integrator=integrator,

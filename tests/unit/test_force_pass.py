@@ -11,27 +11,32 @@ from sphsweep.core.passes import PairSwitches
 from tests.unit.test_forces import compiled_pass, flowing, kernel_sums, pair_list, twin
 
 # Every term on and off at least once, both kernel shapes and pressure forms, all viscosities; the
-# wcsph and paper presets' own tuples are among them (the first and the last).
+# wcsph and paper presets' own tuples are among them (the second and the paper's). Each tuple costs
+# two compiles (dam, periodic channel), 10-20 s each on a cold cache: the default run holds the six
+# that between them switch every term on and off; the rest, other combinations of the same terms,
+# run with `make test-slow`.
+SLOW = pytest.mark.slow
 SWITCHES = [
     PairSwitches(True, True, 2, True, True, True, True, False, True, False),
     PairSwitches(True, True, 2, True, True, False, False, False, True, True),
     PairSwitches(True, True, 0, False, False, True, True, False, False, True),
-    PairSwitches(True, True, 0, True, True, False, False, False, True, False),
-    PairSwitches(True, False, 2, True, False, True, True, False, True, False),
-    PairSwitches(True, True, 1, False, True, True, True, False, False, False),
-    PairSwitches(True, True, 2, True, True, True, False, False, False, False),
+    pytest.param(PairSwitches(True, True, 0, True, True, False, False, False, True, False), marks=SLOW),
+    pytest.param(PairSwitches(True, False, 2, True, False, True, True, False, True, False), marks=SLOW),
+    pytest.param(PairSwitches(True, True, 1, False, True, True, True, False, False, False), marks=SLOW),
+    pytest.param(PairSwitches(True, True, 2, True, True, True, False, False, False, False), marks=SLOW),
     PairSwitches(True, False, 1, False, False, False, False, False, False, False),
     # The corrected operators, with and without shifting (its ∇v then corrected too).
     PairSwitches(True, True, 2, True, True, True, True, False, True, True, 1),
-    PairSwitches(True, True, 2, False, False, True, False, False, True, False, 1),
+    pytest.param(PairSwitches(True, True, 2, False, False, True, False, False, True, False, 1), marks=SLOW),
     # The corrected Laplacian alone, with the continuity rate (its divergence stays standard) and
-    # shifting (its ∇v corrected): one tuple, since each costs two compiles of the suite's time.
+    # shifting (its ∇v corrected). With `verlet` it is also the force pass of
+    # model.operators=divergence_laplacian (whose divergence is the rate pass's, test_forces.py).
     PairSwitches(True, True, 2, True, True, True, True, False, True, True, 2),
     # The continuity's divergence alone in the force pass (a kick-drift integrator's; `verlet` has
-    # it in the rate pass, test_forces.py), with shifting (whose ∇v it corrects too): an option, not a
-    # preset's default, so its two compiles are in the slow run.
-    pytest.param(PairSwitches(True, True, 2, True, True, True, True, False, True, True, 3),
-                 marks=pytest.mark.slow),
+    # it in the rate pass, test_forces.py), with shifting (whose ∇v it corrects too), and with the
+    # Laplacian (divergence_laplacian): options, not a preset's default, so in the slow run.
+    pytest.param(PairSwitches(True, True, 2, True, True, True, True, False, True, True, 3), marks=SLOW),
+    pytest.param(PairSwitches(True, True, 2, True, True, True, True, False, True, True, 4), marks=SLOW),
 ]
 
 

@@ -11,6 +11,7 @@ import pytest
 from sphsweep.core import terms
 from sphsweep.core.eos import column_pressure_np, density_np, pressure_np
 from sphsweep.core.models import get_model, params
+from sphsweep.core.params import OPERATORS
 from sphsweep.core.neighbours import Grid, build_grid, make_grid, pairs_brute
 from sphsweep.core.passes import DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
 from sphsweep.core.rhs import switches
@@ -102,35 +103,39 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     div = np.zeros(st.n)
     np.add.at(div, i, continuity.divergence_np(m_j, rho_j, v_rest, grad))
     # corrected 1: every operator; 2: Morris's Laplacian alone (nothing without Morris's sum); 3: the
-    # continuity's divergence alone (nothing without the continuity rate).
-    corrected = (sw.corrected == 1 or (sw.corrected == 2 and sw.viscosity == 2)
-                 or (sw.corrected == 3 and sw.continuity))
-    if corrected:
+    # continuity's divergence alone (nothing without the continuity rate); 4: both of 2 and 3.
+    lap_on = sw.viscosity == 2 and sw.corrected in (1, 2, 4)
+    div_on = sw.continuity and sw.corrected in (1, 3, 4)
+    if sw.corrected == 1 or lap_on or div_on:
         mom = np.zeros((st.n, 2, 2))
         np.add.at(mom, i, correction.moment_np(m_j, rho_j, xij, grad))
         dp = np.zeros((st.n, 2))
         np.add.at(dp, i, correction.pressure_difference_np(m_j, rho_j, st.p[i], st.p[j], grad))
         tr = np.trace(mom, axis1=1, axis2=2)
         ok = (kernel_sum >= correction.BULK) & (np.linalg.det(mom) > 1e-3 * 0.25 * tr**2) & (tr > 0)
-        if sw.corrected == 3:
-            # The divergence alone: not next to a wall, nor where M_i is far from isotropic, nor
-            # where a neighbour's support was cut at the last force evaluation (st.shepard).
+        ok_div = ok
+        if sw.corrected in (3, 4):
+            # The divergence without the gradient: not next to a wall, nor where M_i is far from
+            # isotropic, nor where a neighbour's support was cut at the last force evaluation
+            # (st.shepard).
             near_wall = np.bincount(i[wall_j], minlength=st.n) > 0
             near_surface = np.bincount(i[st.shepard[j] < correction.BULK], minlength=st.n) > 0
-            ok &= ~near_wall & ~near_surface & (np.linalg.det(mom) > correction.ISO * 0.25 * tr**2)
+            ok_div = ok & ~near_wall & ~near_surface & (np.linalg.det(mom) > correction.ISO * 0.25 * tr**2)
         inv_m = np.linalg.inv(np.where(ok[:, None, None], mom, np.eye(2)))
-        grad_v = np.where(ok[:, None, None], np.einsum("nac,ncb->nab", grad_v, inv_m), grad_v)
+        # ∇v is corrected where the Laplacian (or the gradient) is, else where the divergence is.
+        ok_v = ok if (lap_on or sw.corrected == 1) else ok_div
+        grad_v = np.where(ok_v[:, None, None], np.einsum("nac,ncb->nab", grad_v, inv_m), grad_v)
         if sw.corrected == 1:
             pres = np.where(ok[:, None], -np.einsum("nab,nb->na", inv_m, dp) / st.rho[:, None], pres)
-        if sw.viscosity == 2 and sw.corrected in (1, 2):
+        if lap_on:
             norm = np.where(fr2 < 0, -4 * prm.mu / st.rho / np.where(fr2 < 0, fr2, -1.0), 1.0)
             consistent = (visc - np.einsum("nab,nb->na", grad_v, fvx)) * norm[:, None]
             visc = np.where(ok[:, None], consistent, visc)
         # ∇·v = tr(T M⁻¹) with the walls at rest; the pass's sum is −∇·v.
         t_rest = np.zeros((st.n, 2, 2))
         np.add.at(t_rest, i, shifting.velocity_gradient_np(m_j, rho_j, -v_rest, grad))
-        if sw.corrected in (1, 3):
-            div = np.where(ok, -np.einsum("nab,nba->n", t_rest, inv_m), div)
+        if div_on:
+            div = np.where(ok_div, -np.einsum("nab,nba->n", t_rest, inv_m), div)
     a = pres + visc
     np.add.at(a, i, acc)
     a[st.fluid] += g
@@ -326,3 +331,21 @@ def test_artificial_viscosity_share_is_what_the_viscosity_leaves():
         assert prm.av_alpha == pytest.approx(model.av_alpha * share, rel=1e-12, abs=1e-15)
         assert params(model.with_(av_switch="none"), dx=DX, mu=mu, domain=BOX,
                       expected_speed=2.0).av_alpha == model.av_alpha
+
+
+@pytest.mark.parametrize("integrator", ["verlet", "leapfrog"])
+def test_divergence_laplacian_routes_each_correction_to_its_pass(integrator):
+    """model.operators = divergence_laplacian: the Laplacian is corrected where the accelerations
+    are computed (the force pass) and the divergence where dρ/dt is (`verlet`'s rate pass, else the
+    force pass too); with Müller's viscosity there is no Morris sum to correct and only the
+    divergence is left. The tuples are the passes that test_force_pass.py holds to the twin."""
+    codes = OPERATORS
+    model = get_model("wcsph").with_(operators="divergence_laplacian", integrator=integrator)
+    sw = switches(params(model, dx=DX, mu=0.25, domain=BOX, expected_speed=2.0))
+    muller = switches(params(model.with_(viscosity="muller"), dx=DX, mu=0.25, domain=BOX, expected_speed=2.0))
+    if integrator == "verlet":
+        assert (sw.forces.corrected, sw.rate.corrected) == (codes["laplacian"], codes["divergence"])
+        assert (muller.forces.corrected, muller.rate.corrected) == (0, codes["divergence"])
+    else:
+        assert sw.forces.corrected == codes["divergence_laplacian"] and sw.forces.continuity
+        assert muller.forces.corrected == codes["divergence"]

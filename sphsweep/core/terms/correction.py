@@ -35,6 +35,10 @@ and it does not regularise the particles either: use it with particle shifting (
 It does not conserve momentum exactly (M_i⁻¹ differs between i and j); the error is that of the
 gradient, second order in dx for smooth fields (Negi & Ramachandran 2022).
 
+model.operators = "divergence_laplacian" corrects both the divergence (as above, with its exclusions)
+and the Laplacian (in the whole bulk): docs/accuracy.md "The corrected divergence with the corrected
+Laplacian" has its ladders (Poiseuille and the manufactured flows better, Taylor–Green worse).
+
 The Laplacian alone (docs/accuracy.md "The corrected Laplacian alone"): Poiseuille's profile
 error 4.1 → 0.21 % at 20 across, every Fig. 1 case stable, Taylor–Green and the manufactured flows
 10–30 % worse (the standard sum's 4.4 % too little viscosity offset some excess dissipation).
