@@ -215,6 +215,10 @@ def pair_pass(sw: PairSwitches):
         # particle (a min over the neighbours' sums instead kept LLVM from vectorising the loop:
         # the pass took 2.1 × as long, measured).
         xcl = np.empty(m if div_only else 0)
+        # Shifting: 1 for a neighbour whose support was cut at the last force pass, else 0; a
+        # particle with one is within a support of a free surface and is not shifted
+        # (terms/shifting.py). Gathered before the pair loop writes this pass's sums.
+        cuts = np.empty(m if shift else 0)
         ms = np.empty(mf)
         prs = np.empty(mf)  # p/ρ²
         pps = np.empty(mf)  # p
@@ -241,6 +245,8 @@ def pair_pass(sw: PairSwitches):
             fls[k] = f
             if div_only:
                 xcl[k] = (1.0 - f) + (1.0 if kernel_sums[j] < BULK else 0.0)
+            if shift:
+                cuts[k] = 1.0 if kernel_sums[j] < BULK else 0.0
             if accel:
                 ir = 1.0 / r
                 ms[k] = mass[j]
@@ -302,6 +308,7 @@ def pair_pass(sw: PairSwitches):
             dif = 0.0
             cnt = 0.0
             wnb = 0.0
+            ncut = 0.0
             cx, cy = cell_coords(cell_of[i], g)
             for row in range(-1, 2):
                 for part in range(parts):
@@ -400,6 +407,7 @@ def pair_pass(sw: PairSwitches):
                                 cx_, cy_ = _concentration_gradient(vos_[kk], gw, dx, dy)
                                 gcx += cx_
                                 gcy += cy_
+                                ncut += inside * cuts[s + kk]
                             if tensor:
                                 # Σ V_j (v_j − v_i) ⊗ ∇W_ij with the walls' ghost velocity, for ∇v
                                 vg = vos_[kk] * gw
@@ -430,6 +438,8 @@ def pair_pass(sw: PairSwitches):
                 # Not at a free surface (terms/shifting.py, terms/correction.py: why).
                 kernel_sum = cw * (shep + vos[k] * w_self)
                 full = kernel_sum >= SURFACE
+                if shift:
+                    full = full and ncut == 0.0
                 bulk = kernel_sum >= BULK
             ok_lap = False
             if corrected:

@@ -7,6 +7,7 @@ import pytest
 
 from sphsweep.core.kernels import get_kernel
 from sphsweep.core.params import KERNEL_SHAPES
+from sphsweep.core.terms.shifting import SURFACE
 from sphsweep.core.passes import PairSwitches
 from tests.unit.test_forces import compiled_pass, flowing, kernel_sums, pair_list, twin
 
@@ -66,6 +67,10 @@ def test_force_pass_matches_the_term_twins(scene, mu, sw):
         moved = (np.abs(want).sum(1) > 0).sum()
         # The dam's free surface is not shifted; the channel has none.
         assert 0 < moved < fl.sum() if scene == "dam" else moved == fl.sum()
+        if scene == "dam":
+            # Nor is a support's reach below it: particles whose own support is full, unshifted.
+            own = kernel_sums(st, *pair_list(st, domain, prm.h), prm, sw.wendland)[fl]
+            assert ((own >= SURFACE) & (np.abs(want).sum(1) == 0)).sum() > 10
         np.testing.assert_allclose(got.grad_c[fl], want, rtol=0, atol=1e-10 * np.abs(want).max())
         np.testing.assert_allclose(got.grad_v[fl], want_gv[fl], rtol=0,
                                    atol=1e-10 * np.abs(want_gv[fl]).max())

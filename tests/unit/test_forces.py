@@ -156,11 +156,14 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
     grad_c = None
     if sw.shifting:
         # ∇C = Σ V_j ∇W_ij and ∇v = Σ V_j (v_j − v_i) ⊗ ∇W_ij (times M⁻¹ when corrected), kept where
-        # the kernel support is full.
+        # the kernel support is full and no neighbour's was cut at the last force evaluation
+        # (st.shepard below BULK): not within a support of a free surface.
+        near_cut = np.bincount(i[st.shepard[j] < correction.BULK], minlength=st.n) > 0
+        keep = full & ~near_cut
         gc = np.zeros((st.n, 2))
         np.add.at(gc, i, shifting.concentration_gradient_np(m_j, rho_j, grad))
-        grad_c = np.where(full[:, None], gc, 0.0)
-        grad_v = np.where(full[:, None], grad_v.reshape(-1, 4), 0.0)
+        grad_c = np.where(keep[:, None], gc, 0.0)
+        grad_v = np.where(keep[:, None], grad_v.reshape(-1, 4), 0.0)
     return a, drho, nnb, grad_c, grad_v
 
 

@@ -9,7 +9,13 @@ v_i += δr_i·∇v_i (Lind et al. 2012; ∇v_i = Σ_j V_j (v_j − v_i) ⊗ ∇W
 terms/correction.py with the corrected operators), since a shift moves the particle, not the flow. Free surface: a particle whose
 kernel support is not full, Σ_j (m_j/ρ_j) W_ij < 0.95 (j = i included; walls count, so a wall does
 not make a surface), is not shifted, since ∇C there points into the fluid and the shift would push
-the surface outward. D takes the fluid's largest speed, not each particle's own (Lind's and
+the surface outward; nor is one with a neighbour whose support was cut (its kernel sum at the last
+force evaluation, pa.shepard, below correction.BULK = 0.9), i.e. within a support of a surface,
+where ∇C still points inward: shifted there, the tank at rest's layer under its surface was
+pushed up, and its pressure a support below the surface read 0.54 % of ρ0 g H high at 40 × 40
+(0.07 % without; docs/accuracy.md "No shift within a support of a free surface"). δ+-SPH (Sun et
+al. 2017) keeps the tangential part of the shift there; along ∇C's own direction that part is
+zero. D takes the fluid's largest speed, not each particle's own (Lind's and
 Skillen's |v_i|): with the CFL step dt = C h/c0 it is A C Ma 2ĥ², δ+-SPH's CFL·Ma·(2ĥ)² at A = 2
 (Sun et al. 2017), and it also shifts the slow particles at stagnation points, where a Lagrangian
 lattice comes apart (Taylor–Green 100 × 100: decay-rate error 1.07 with |v_i| against 0.75 with |v|max
