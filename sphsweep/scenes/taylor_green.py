@@ -9,7 +9,8 @@ On the periodic square [0, L]² (L = the model's length scale) with speed U = `s
     p = −¼ ρ0 U² e^{2bt} (cos(4πx/L) + cos(4πy/L))
 
 so max|u| decays as e^{bt} and the kinetic energy as e^{2bt} = e^{−16π² t/Re} (t in L/U). No
-gravity. The particles start on a square lattice with the exact velocity and the exact pressure
+gravity. The particles start on a square lattice (or, with `jitter`, each moved off its site by up
+to ± jitter · dx, seeded) with the exact velocity and the exact pressure
 (their density from the model's inverse EOS, their mass ρ dx² so each holds one lattice cell).
 The flow is closed and has no free surface, so the pressure clamp p ≥ 0 (a free-surface measure
 against tensile clumping, models.py) would cut off the vortex cores' negative pressure: the scene
@@ -28,7 +29,7 @@ from typing import Optional
 
 import numpy as np
 
-from ..checks import positive
+from ..checks import ConfigError, at_least, positive
 from ..core.eos import density_np
 from ..core.models import Model, params
 from ..core.state import FLUID, Domain, Particles
@@ -46,11 +47,19 @@ class TaylorGreenParameters:
     speed: float = 0.1  # U / √(gL)
     duration: float = 1.0  # / (L/U)
     output_every: float = 0.02  # / (L/U)
+    # Start off the lattice: each particle moved by up to ± jitter · dx along x and along y
+    # (uniform, seeded, so a run is reproducible), the fields set at the moved positions; 0: the
+    # square lattice. 0 ≤ jitter < 0.5.
+    jitter: float = 0.0
+    seed: int = 1  # the jitter's random seed
 
     def check(self) -> None:
-        """Refuse a Reynolds number or a speed ≤ 0."""
+        """Refuse a Reynolds number or a speed ≤ 0, a jitter outside [0, 0.5)."""
         positive("scenario.reynolds", self.reynolds)
         positive("scenario.speed", self.speed)
+        at_least("scenario.jitter", self.jitter, 0.0)
+        if self.jitter >= 0.5:
+            raise ConfigError("scenario.jitter", self.jitter, "a number in [0, 0.5) (particle spacings)")
 
 
 def default_viscosity(model: Model, p: TaylorGreenParameters) -> float:
@@ -77,6 +86,9 @@ def build(model: Model, mu: float, p: TaylorGreenParameters) -> Case:
     n = int(round(L / dx))
     gx, gy = np.meshgrid((np.arange(n) + 0.5) * dx, (np.arange(n) + 0.5) * dx)
     x = np.stack([gx.ravel(), gy.ravel()], 1)
+    if p.jitter > 0.0:
+        # Within half a spacing of its lattice site, so the periodic box still holds each particle.
+        x += p.jitter * dx * np.random.default_rng(p.seed).uniform(-1.0, 1.0, x.shape)
     domain = Domain(0.0, L, 0.0, L, periodic_x=True, periodic_y=True)
     closed = model.with_(clamp_pressure=False)
     prm = params(closed, dx=dx, mu=mu, domain=domain, expected_speed=U, gravity=(0.0, 0.0))

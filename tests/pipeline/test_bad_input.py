@@ -69,6 +69,8 @@ def test_emitter_outside_the_tank(tmp_path):
     (["+scenario=single_stream", "scenario.nozzle_y=5"], "scenario.nozzle_y=5.0 is not allowed; allowed: inside the tank"),
     (["+scenario=multi_stream", "scenario.start=[0.0]"], "scenario.nozzle_x=[0.2, 0.5, 0.8] is not allowed; allowed: as many entries"),
     (["+scenario=nope"], "nope"),
+    (["+scenario=taylor_green", "scenario.jitter=0.5"],
+     "scenario.jitter=0.5 is not allowed; allowed: a number in [0, 0.5) (particle spacings)"),
 ])
 def test_bad_scene_input(overrides, message, tmp_path):
     r = sphsweep(*overrides, f"hydra.run.dir={tmp_path}")
