@@ -13,9 +13,10 @@ from tests.unit.test_forces import compiled_pass, flowing, kernel_sums, pair_lis
 
 # Every term on and off at least once, both kernel shapes and pressure forms, all viscosities; the
 # wcsph and paper presets' own tuples are among them (the second and the paper's). Each tuple costs
-# two compiles (dam, periodic channel), 10-20 s each on a cold cache: the default run holds the six
-# that between them switch every term on and off; the rest, other combinations of the same terms,
-# run with `make test-slow`.
+# two compiles (dam, periodic channel), 10-20 s each on a cold cache: the default run holds, in the
+# dam, the six that between them switch every term on and off, and in the periodic channel the two
+# whose terms span the rest (every term at once; wcsph's own); the other combinations of the same
+# terms run with `make test-slow`.
 SLOW = pytest.mark.slow
 SWITCHES = [
     PairSwitches(True, True, 2, True, True, True, True, False, True, False),
@@ -41,9 +42,18 @@ SWITCHES = [
 ]
 
 
-@pytest.mark.parametrize("scene, mu", [("dam", 0.25), ("poiseuille", 300.0)])
-@pytest.mark.parametrize("sw", SWITCHES, ids=lambda s: "".join(str(int(v)) for v in s[1:]))
-def test_force_pass_matches_the_term_twins(scene, mu, sw):
+def _cases():
+    """(sw, scene, mu) for every tuple in both scenes; in the channel only the first two by default."""
+    for k, entry in enumerate(SWITCHES):
+        sw, marks = (entry.values[0], entry.marks) if hasattr(entry, "values") else (entry, ())
+        tag = "".join(str(int(v)) for v in sw[1:])
+        yield pytest.param(sw, "dam", 0.25, marks=marks, id=f"{tag}-dam-0.25")
+        yield pytest.param(sw, "poiseuille", 300.0, marks=marks if k < 2 else (SLOW,),
+                           id=f"{tag}-poiseuille-300.0")
+
+
+@pytest.mark.parametrize("sw, scene, mu", list(_cases()))
+def test_force_pass_matches_the_term_twins(sw, scene, mu):
     """In a tank with wall particles and a flow under way (every term active), and in the periodic
     channel (minimum image, wrapped rows); the pass's `periodic` constant follows the domain."""
     st, domain, prm = flowing(scene, mu)
