@@ -23,6 +23,7 @@ av_alpha: 0.0
 av_switch: none
 delta: 0.0
 delta_hydrostatic: false
+delta_gradient: false
 shifting: 0.0
 operators: standard
 no_slip: true

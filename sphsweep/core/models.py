@@ -89,6 +89,11 @@ class Model:
     # 1,100, Fig. 1's bulk density error is unchanged and it costs 3–4 % per particle-step
     # (docs/accuracy.md, "δ-SPH and the tank at rest").
     delta_hydrostatic: bool = True
+    # δ-SPH's gradient form (Antuono, Colagrossi, Marrone & Molteni 2010; terms/density_diffusion.py):
+    # ψ_ij less the particles' renormalised density gradients, so that the term vanishes for a
+    # linear density (a column at rest, wherever the support is cut: delta_hydrostatic then has
+    # nothing to do and must be false) and is of higher order for a smooth one.
+    delta_gradient: bool = False
     # Particle shifting's A in D = A ĥ |v|max dt (2 is δ+-SPH's, Sun et al. 2017; terms/shifting.py).
     # On, since the ladders (docs/accuracy.md, "Particle shifting on by default") improve with it on
     # every scene but Poiseuille (+1.6 % at 40 across): hydrostatic 1.19 → 0.61 % at 20 × 20,
@@ -232,6 +237,10 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         raise ValueError(f"spacing: must be > 0, got {dx}")
     if not mu >= 0:
         raise ValueError(f"viscosity: must be ≥ 0, got {mu}")
+    if model.delta_gradient and model.delta_hydrostatic:
+        raise ValueError("delta_gradient: true needs delta_hydrostatic: false (the renormalised "
+                         "density gradients already leave a column's hydrostatic density alone); "
+                         "got delta_hydrostatic=true")
     if model.integrator == "verlet" and model.density != "continuity":
         raise ValueError(f"integrator: 'verlet' integrates the continuity density; got density="
                          f"{model.density!r} (use integrator 'leapfrog' with summation density)")
@@ -261,6 +270,7 @@ def params(model: Model, *, dx: float, mu: float, domain: Domain, expected_speed
         wall_repulsion=model.wall_repulsion,
         delta=model.delta,
         delta_hydrostatic=1.0 if model.delta_hydrostatic else 0.0,
+        delta_gradient=1.0 if model.delta_gradient else 0.0,
         shifting=model.shifting,
         operators=code(OPERATORS, "operators", model.operators),
         forcing=int(forcing[0]), forcing_u=float(forcing[1]), forcing_p=float(forcing[2]),

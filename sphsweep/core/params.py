@@ -70,6 +70,7 @@ class Params(NamedTuple):
     av_alpha: float  # Monaghan artificial viscosity α as applied (0 skips it; models.params: model.av_switch)
     delta: float  # δ-SPH density diffusion coefficient (continuity form only; 0 skips it)
     delta_hydrostatic: float  # 1: δ-SPH less the hydrostatic density difference (terms/density_diffusion.py); 0: without
+    delta_gradient: float  # 1: δ-SPH less the renormalised density gradients (Antuono et al. 2010); 0: without
     operators: int  # OPERATORS code
     forcing: int  # terms/forcing.py FORCINGS code: a manufactured solution's source (0: none)
     forcing_u: float  # its velocity scale U (m/s)

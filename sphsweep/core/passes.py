@@ -46,8 +46,10 @@ _repulsion = wall_contact.repulsion
 _divergence = continuity.divergence
 _diffusion = density_diffusion.molteni_colagrossi
 _hydrostatic_factor = density_diffusion.hydrostatic_factor
-# PairSwitches.diffusion: δ-SPH less the hydrostatic density difference.
+# PairSwitches.diffusion: δ-SPH less the hydrostatic density difference; δ-SPH with the
+# renormalised density gradients (Antuono et al. 2010).
 DIFFUSION_HYDROSTATIC = 2
+DIFFUSION_GRADIENT = 3
 _concentration_gradient = shifting.concentration_gradient
 _moment = correction.moment
 _pressure_difference = correction.pressure_difference
@@ -67,7 +69,8 @@ class PairSwitches(NamedTuple):
     rep: bool  # wall contact force
     continuity: bool  # dρ/dt by the continuity equation
     # δ-SPH in that rate: 0 none, 1 Molteni & Colagrossi's, 2 less the hydrostatic density difference
-    # (DIFFUSION_HYDROSTATIC, model.delta_hydrostatic; terms/density_diffusion.py)
+    # (DIFFUSION_HYDROSTATIC, model.delta_hydrostatic), 3 less the renormalised density gradients
+    # (DIFFUSION_GRADIENT, model.delta_gradient; terms/density_diffusion.py)
     diffusion: int
     periodic: bool  # any periodic axis: minimum-image separations
     wendland: bool  # kernel shape: Wendland C2, else Müller's spiky
@@ -136,7 +139,9 @@ def pair_pass(sw: PairSwitches):
     grid, gx, gy (m/s²) being the body force added to a (the report's scheme adds gravity elsewhere
     and passes 0); with sw.continuity, drho (N,) (kg/m³/s), where gx, gy is also the gravity whose
     hydrostatic density difference δ-SPH leaves alone with model.delta_hydrostatic (the rate pass,
-    which sets no a, is passed gravity for it). Coincident particles (r = 0) exert no force on each
+    which sets no a, is passed gravity for it). With the gradient form of δ-SPH
+    (DIFFUSION_GRADIENT) the pass reads each particle's renormalised density gradient of the last
+    rate evaluation from grad_rho (N, 2) (kg/m⁴) and writes this one's. Coincident particles (r = 0) exert no force on each
     other (∇W is 0 there).
 
     back (s): without accelerations, the fluid is taken at x − back · v (the force pass ignores it,
@@ -148,6 +153,7 @@ def pair_pass(sw: PairSwitches):
     """
     accel, momentum, visc, av, rep, cont, diffusion, periodic, wendland, shift, corrected, surface = sw
     hydrostatic = diffusion == DIFFUSION_HYDROSTATIC
+    gradient = cont and diffusion == DIFFUSION_GRADIENT
     morris = visc == VISC_MORRIS
     # What is corrected: the pressure gradient (with the divergence and the Laplacian), the
     # continuity's divergence, Morris's Laplacian.
@@ -178,6 +184,7 @@ def pair_pass(sw: PairSwitches):
         # Through a local name: a store through the tuple (pa.shepard[i] = …) inside a prange is
         # dropped without a word (numba issues 7135 and 10338, open; measured here too).
         kernel_sums = pa.shepard
+        density_gradient = pa.grad_rho
         cw = prm.cw
         h = prm.h
         h2 = h * h
@@ -219,6 +226,10 @@ def pair_pass(sw: PairSwitches):
         # particle with one is within a support of a free surface and is not shifted
         # (terms/shifting.py). Gathered before the pair loop writes this pass's sums.
         cuts = np.empty(m if shift else 0)
+        # δ-SPH's gradient form: the neighbours' renormalised density gradients of the last rate
+        # evaluation (a step behind, so that one pass computes the term: terms/density_diffusion.py).
+        grxs = np.empty(m if gradient else 0)
+        grys = np.empty(m if gradient else 0)
         ms = np.empty(mf)
         prs = np.empty(mf)  # p/ρ²
         pps = np.empty(mf)  # p
@@ -247,6 +258,9 @@ def pair_pass(sw: PairSwitches):
                 xcl[k] = (1.0 - f) + (1.0 if kernel_sums[j] < BULK else 0.0)
             if shift:
                 cuts[k] = 1.0 if kernel_sums[j] < BULK else 0.0
+            if gradient:
+                grxs[k] = f * density_gradient[j, 0]
+                grys[k] = f * density_gradient[j, 1]
             if accel:
                 ir = 1.0 / r
                 ms[k] = mass[j]
@@ -275,6 +289,16 @@ def pair_pass(sw: PairSwitches):
                 irhoi = irs[k]
                 pi_ = pps[k]
                 pi_rho2 = prs[k]
+            if gradient:
+                grix = grxs[k]
+                griy = grys[k]
+            # gradient: the fluid neighbours' moment and Σ V_j (ρ_j − ρ_i) ∇W_ij, for this
+            # evaluation's renormalised density gradient
+            fmxx = 0.0
+            fmxy = 0.0
+            fmyy = 0.0
+            rgx = 0.0
+            rgy = 0.0
             ax = 0.0
             ay = 0.0
             gcx = 0.0
@@ -427,6 +451,19 @@ def pair_pass(sw: PairSwitches):
                                 else:
                                     rj = rhs_[kk]
                                 dif += _diffusion(fj, vos_[kk], rhoi, rj, gw, r2, eta2, wendland)
+                                if gradient:
+                                    vf = fj * vos_[kk]
+                                    # −(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·∇W_ij V_j: ψ_ij·∇W_ij is then 0 pair
+                                    # by pair for a linear ρ, wherever the support is cut.
+                                    dif -= vf * gw * ((grix + grxs[s + kk]) * dx
+                                                      + (griy + grys[s + kk]) * dy)
+                                    fmxx_, fmxy_, fmyy_ = _moment(vf, gw, dx, dy)
+                                    fmxx += fmxx_
+                                    fmxy += fmxy_
+                                    fmyy += fmyy_
+                                    dr = vf * (rhs_[kk] - rhoi) * gw
+                                    rgx += dr * dx
+                                    rgy += dr * dy
             full = True
             bulk = False
             ok = False
@@ -488,5 +525,9 @@ def pair_pass(sw: PairSwitches):
                     grad_c[i, 1] = gcy if full else 0.0
             if cont:
                 drho[i] = rhoi * div + delta_coef * dif
+            if gradient:
+                gxx, gxy, gyy, gok = _inverse(fmxx, fmxy, fmyy)
+                density_gradient[i, 0] = (gxx * rgx + gxy * rgy) if gok else 0.0
+                density_gradient[i, 1] = (gxy * rgx + gyy * rgy) if gok else 0.0
 
     return kernel

@@ -29,7 +29,7 @@ from .jit import jit, pjit
 from .neighbours import build_grid, build_wet_grid
 from .params import (BOUNDARIES, DENSITY_FORMS, INTEGRATORS, KERNEL_SHAPES, OPERATORS, PRESSURE_FORMS,
                      VISCOSITY_FORMS)
-from .passes import DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
+from .passes import DIFFUSION_GRADIENT, DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
 from .state import FLUID
 from .terms.forcing import fields as mms_fields
 from .terms.forcing import source_of as mms_source
@@ -54,8 +54,10 @@ def switches(prm) -> Switches:
     integrator = INTEGRATOR_NAMES[prm.integrator]
     continuity = prm.density_form == DENSITY_FORMS["continuity"]
     split = integrator == "verlet"
-    # δ-SPH: 0 off, 1 Molteni & Colagrossi's, 2 less its hydrostatic part (passes.PairSwitches).
-    diffusion = ((DIFFUSION_HYDROSTATIC if prm.delta_hydrostatic > 0.0 else 1)
+    # δ-SPH: 0 off, 1 Molteni & Colagrossi's, 2 less its hydrostatic part, 3 less the renormalised
+    # density gradients (passes.PairSwitches).
+    diffusion = ((DIFFUSION_GRADIENT if prm.delta_gradient > 0.0
+                  else DIFFUSION_HYDROSTATIC if prm.delta_hydrostatic > 0.0 else 1)
                  if continuity and prm.delta > 0.0 else 0)
     periodic = bool(prm.periodic_x or prm.periodic_y)
     wendland = prm.kernel_shape == KERNEL_SHAPES["wendland"]

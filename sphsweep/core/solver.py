@@ -141,7 +141,7 @@ def reorder(pa, order, n_grid):
         if not seen[i]:
             perm[m] = i
             m += 1
-    for arr in (pa.x, pa.v, pa.a, pa.x_prev, pa.grad_c):
+    for arr in (pa.x, pa.v, pa.a, pa.x_prev, pa.grad_c, pa.grad_rho):
         tmp = arr.copy()
         for k in range(n):
             arr[k, 0] = tmp[perm[k], 0]

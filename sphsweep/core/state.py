@@ -61,6 +61,7 @@ class ParticleArrays(NamedTuple):
     grad_c: np.ndarray
     grad_v: np.ndarray
     shepard: np.ndarray
+    grad_rho: np.ndarray
 
 
 @dataclass
@@ -90,6 +91,10 @@ class Particles:
     shepard (N,)   float64  the kernel sum Σ_j V_j W_ij, self included, at the last force evaluation
                             (dimensionless; 1 in a full support, less where it is cut by a free
                             surface); 1 where no pass computes it (passes.pair_pass: which do)
+    grad_rho (N, 2) float64 the renormalised density gradient L_i Σ_j V_j (ρ_j − ρ_i) ∇W_ij over fluid
+                            neighbours at the last rate evaluation (kg/m⁴), for δ-SPH's gradient
+                            form (model.delta_gradient, terms/density_diffusion.py); 0 where no
+                            pass computes it or where L_i is not defined (spray)
     """
 
     x: np.ndarray
@@ -107,6 +112,7 @@ class Particles:
     grad_c: np.ndarray = field(default=None)
     grad_v: np.ndarray = field(default=None)
     shepard: np.ndarray = field(default=None)
+    grad_rho: np.ndarray = field(default=None)
 
     def __post_init__(self):
         self.x = np.ascontiguousarray(self.x, dtype=np.float64).reshape(-1, 2)
@@ -128,6 +134,8 @@ class Particles:
                        else np.ascontiguousarray(self.grad_v, np.float64).reshape(n, 4))
         self.shepard = (np.ones(n) if self.shepard is None
                         else np.ascontiguousarray(self.shepard, np.float64).reshape(n))
+        self.grad_rho = (np.zeros((n, 2)) if self.grad_rho is None
+                         else np.ascontiguousarray(self.grad_rho, np.float64).reshape(n, 2))
 
     @property
     def n(self) -> int:
@@ -148,7 +156,7 @@ class Particles:
         """The arrays as a `ParticleArrays` tuple (views, not copies)."""
         return ParticleArrays(self.x, self.v, self.a, self.rho, self.drho, self.p, self.mass,
                               self.kind, self.active, self.pid, self.nnb, self.x_prev, self.grad_c,
-                              self.grad_v, self.shepard)
+                              self.grad_v, self.shepard, self.grad_rho)
 
     def copy(self) -> "Particles":
         """A deep copy."""

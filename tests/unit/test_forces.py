@@ -13,7 +13,7 @@ from sphsweep.core.eos import column_pressure_np, density_np, pressure_np
 from sphsweep.core.models import get_model, params
 from sphsweep.core.params import OPERATORS
 from sphsweep.core.neighbours import Grid, build_grid, make_grid, pairs_brute
-from sphsweep.core.passes import DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
+from sphsweep.core.passes import DIFFUSION_GRADIENT, DIFFUSION_HYDROSTATIC, PairSwitches, density_summation, pair_pass
 from sphsweep.core.rhs import switches
 from sphsweep.core.solver import Solver
 from sphsweep.core.state import FLUID, Domain, Particles
@@ -151,6 +151,11 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         np.add.at(dif, i[fluid_j], density_diffusion.molteni_colagrossi_np(
             m_j[fluid_j], rho_i[fluid_j], rho_j[fluid_j], xij[fluid_j], grad[fluid_j], prm.h,
             exact=sw.wendland, rho_h=rho_h[fluid_j]))
+        if sw.diffusion == DIFFUSION_GRADIENT:
+            # less the renormalised density gradients of the last rate evaluation (st.grad_rho)
+            np.add.at(dif, i[fluid_j], density_diffusion.gradient_form_np(
+                m_j[fluid_j], rho_i[fluid_j], rho_j[fluid_j], xij[fluid_j], grad[fluid_j],
+                st.grad_rho[i[fluid_j]], st.grad_rho[j[fluid_j]]))
         drho += prm.delta * prm.h * prm.c0 * dif
     nnb = np.bincount(i, minlength=st.n)
     grad_c = None
@@ -193,14 +198,76 @@ def test_delta_sph_less_its_hydrostatic_part_matches_its_twin():
     assert np.abs(want[fl] - plain[fl]).max() > 1e-4 * np.abs(want[fl]).max()
 
 
-@pytest.mark.parametrize("hydrostatic", [False, True])
-def test_delta_sph_leaves_a_column_at_rest_alone(hydrostatic):
+def fluid_density_gradient(st, domain, prm):
+    """(N, 2) the renormalised density gradient over fluid pairs, by brute force."""
+    i, j, xij = pair_list(st, domain, prm.h)
+    fj = st.kind[j] == FLUID
+    i, j, xij = i[fj], j[fj], xij[fj]
+    grad = terms.wendland_gradient_np(xij, prm.h)
+    return density_diffusion.renormalised_gradient_np(st.n, i, st.mass[j], st.rho[i], st.rho[j], xij, grad)
+
+
+def test_delta_sph_gradient_form_matches_its_twin():
+    """model.delta_gradient in the rate pass (terms/density_diffusion.py) against the twin, in the
+    dam's tank with the flow under way: dρ/dt from the gradients it is given (st.grad_rho, the last
+    evaluation's), and the gradients it writes for the next."""
+    st, domain, prm = flowing("dam", 0.25)
+    prm = prm._replace(delta_hydrostatic=0.0, delta_gradient=1.0, clamp_pressure=False)
+    sw = switches(prm).rate
+    assert sw.diffusion == DIFFUSION_GRADIENT and sw.continuity
+    fl = st.fluid
+    # Gradients of another state than this one's (a step behind, in the solver): the pass must
+    # take them as given, not recompute them.
+    rng = np.random.default_rng(1)
+    given = fluid_density_gradient(st, domain, prm) * (1 + 0.3 * rng.standard_normal((st.n, 1)))
+    given[~fl] = 0.0
+    st.grad_rho[:] = given
+    _, want, _, _, _ = twin(st, domain, prm, sw)
+    _, plain, _, _, _ = twin(st, domain, prm, sw._replace(diffusion=1))
+    new = fluid_density_gradient(st, domain, prm)
+    got = compiled_pass(st, domain, prm, sw)
+    np.testing.assert_allclose(got.drho[fl], want[fl], rtol=0, atol=1e-10 * np.abs(want[fl]).max())
+    np.testing.assert_allclose(got.grad_rho[fl], new[fl], rtol=0, atol=1e-9 * np.abs(new[fl]).max())
+    # The gradients are not nothing: they move dρ/dt by more than the agreement's tolerance.
+    assert np.abs(want[fl] - plain[fl]).max() > 1e-3 * np.abs(want[fl]).max()
+
+
+def test_delta_sph_gradient_form_is_of_higher_order_for_a_smooth_density():
+    """For a smooth density (a sine of one wavelength across the periodic box, 20 and 40 particles
+    across, jittered ± 0.2 dx), Molteni & Colagrossi's term is δ h c0 ∇²ρ to leading order, while
+    the gradient form's leading term is O(h²) ∇⁴ρ: it is a small fraction of the first and that
+    fraction falls with dx."""
+    ratios = []
+    for n in (20, 40):
+        dx = 0.4 / n
+        rng = np.random.default_rng(0)
+        g = (np.stack(np.meshgrid(np.arange(n), np.arange(n)), -1).reshape(-1, 2) + 0.5) * dx
+        x = g + rng.uniform(-0.2, 0.2, g.shape) * dx
+        rho = 1000.0 * (1 + 0.01 * np.sin(2 * np.pi * x[:, 0] / 0.4))
+        st = Particles(x=x, v=np.zeros_like(x), rho=rho, mass=np.full(len(x), 1000 * dx * dx),
+                       kind=np.full(len(x), FLUID, np.int8), active=np.ones(len(x), bool))
+        prm = params(get_model("wcsph").with_(delta_hydrostatic=False, delta_gradient=True), dx=dx, mu=0.0,
+                     domain=BOX, expected_speed=1.0)
+        prm = prm._replace(clamp_pressure=False)
+        sw = switches(prm)._replace(split_rate=True).rate
+        st.grad_rho[:] = fluid_density_gradient(st, BOX, prm)
+        got = compiled_pass(st, BOX, prm, sw).drho.copy()
+        plain = compiled_pass(st, BOX, prm, sw._replace(diffusion=1)).drho
+        ratios.append(np.sqrt(np.mean(got**2) / np.mean(plain**2)))
+    # Measured: 0.048 at 20 across, 0.019 at 40 (rms over rms; the ratio falls as dx^1.4).
+    assert ratios[0] < 0.1 and ratios[1] < 0.5 * ratios[0], ratios
+
+
+@pytest.mark.parametrize("form", ["molteni_colagrossi", "hydrostatic", "gradient"])
+def test_delta_sph_leaves_a_column_at_rest_alone(form):
     """A tank at rest with the model's own hydrostatic density (eos.column_pressure_np): dρ/dt is
     δ-SPH's alone (v = 0). Molteni & Colagrossi's term is a Laplacian of ρ: zero in a full support
     for the column's (nearly) linear density, not where the support is cut, at the floor (walls
     are no neighbours of δ-SPH) and the surface, where it pushes the column's density gradient
-    away; less the hydrostatic difference it is zero pair by pair to first order in x_ij."""
-    model = get_model("wcsph").with_(delta_hydrostatic=hydrostatic)
+    away; less the hydrostatic difference it is zero pair by pair to first order in x_ij; less the
+    renormalised density gradients (the last evaluation's: the pass is run twice) too."""
+    hydrostatic = form != "molteni_colagrossi"
+    model = get_model("wcsph").with_(delta_hydrostatic=form == "hydrostatic", delta_gradient=form == "gradient")
     case = get_scene("hydrostatic").build(model, 0.25, n_particles=400)
     st, prm = case.particles, case.params._replace(ramp_time=0.0)
     fl = st.fluid
@@ -209,6 +276,8 @@ def test_delta_sph_leaves_a_column_at_rest_alone(hydrostatic):
     st.v[:] = 0.0
     sw = switches(prm).rate
     got = compiled_pass(st, case.domain, prm, sw, g=(0.0, -g))
+    if form == "gradient":
+        got = compiled_pass(got, case.domain, prm, sw, g=(0.0, -g))
     rate = np.abs(got.drho[fl]) / prm.rho0  # 1/s
     # The scale: the column's density range over the time the term takes to act, δ c0 / h.
     scale = (st.rho[fl].max() - st.rho[fl].min()) / prm.rho0 * prm.delta * prm.c0 / prm.h
@@ -216,7 +285,8 @@ def test_delta_sph_leaves_a_column_at_rest_alone(hydrostatic):
     floor, surface = y < prm.h, y > y.max() - prm.h
     bulk = ~floor & ~surface
     # Measured at 20 × 20, over the scale: without the correction 0.298 (floor), 0.306 (surface),
-    # 0.00056 (between); with it at most 0.0004 anywhere (the second-order remainder).
+    # 0.00056 (between); with it at most 0.0004 anywhere (the second-order remainder; 0.00059 at
+    # h = 3 dx, 2026-12-24); the gradient form 0.00020.
     if hydrostatic:
         assert rate.max() < 2e-3 * scale, rate.max() / scale
     else:

@@ -16,6 +16,22 @@ floor over time (hydrostatic tank, 20 × 20 at h = 2.5 dx, 16 √(L/g): 7.7 % of
 0.1 → 0 makes it 2.1 %). Subtracting the hydrostatic part (Fourtakis, Stansby, Rogers & Lind
 2019, who take it relative to ρ0 at zero pressure; here relative to particle i's own state) leaves
 ψ_ij = 0 pair by pair in a column at rest, wherever the support is cut.
+
+The gradient form (model.delta_gradient; Antuono, Colagrossi, Marrone & Molteni 2010, Comput. Phys.
+Commun. 181, 532, their δ-SPH proper):
+
+    ψ_ij = 2 (ρ_j − ρ_i) x_ji / r² − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j),  ⟨∇ρ⟩_i = L_i Σ_j V_j (ρ_j − ρ_i) ∇W_ij,
+    L_i = (Σ_j V_j ∇W_ij ⊗ x_ji)⁻¹,
+
+both sums over fluid neighbours (those of ψ). For a linear ρ the renormalised gradient is exact and
+ψ_ij·∇W_ij = 0 pair by pair, wherever the support is cut: the column at rest keeps its density as
+with ρ^H (which must then be off), and for a smooth ρ the term is a fourth-derivative diffusion
+instead of Molteni & Colagrossi's ∇²ρ. Why: the ∇²ρ term dissipates a flow's kinetic energy through
+its pressure field (Taylor–Green at Re = 100 from a jittered start, 50 × 50, divergence_laplacian:
+its decay-rate error 0.94 % with the ∇²ρ term, 0.15 % with this one, 0.15 % without δ-SPH).
+The gradients are those of the last rate evaluation (pa.grad_rho, written by the same pass), so
+that one pair pass computes the term: a step behind, as the step moves ρ by under 1 % of its range.
+Where L_i is not defined (a few scattered neighbours: correction.inverse), ⟨∇ρ⟩_i = 0.
 """
 
 import numpy as np
@@ -48,3 +64,23 @@ def molteni_colagrossi_np(mj, rhoi, rhoj, xij, grad, h, exact, rho_h=0.0):
     denom = r2 if exact else r2 + 0.01 * hs * hs
     psi = 2 * (rhoj - rhoi - rho_h)[:, None] * (-xij) / denom[:, None]
     return mj / rhoj * np.einsum("pk,pk->p", psi, grad)
+
+
+def renormalised_gradient_np(n, i, mj, rhoi, rhoj, xij, grad):
+    """(N, 2) ⟨∇ρ⟩_i = L_i Σ_j V_j (ρ_j − ρ_i) ∇W_ij over the pairs given (the fluid ones), 0 where
+    L_i is not defined (det ≤ 10⁻³ tr²/4, as correction.inverse)."""
+    vol = mj / rhoj
+    mom = np.zeros((n, 2, 2))
+    np.add.at(mom, i, vol[:, None, None] * np.einsum("pa,pb->pab", grad, -xij))
+    raw = np.zeros((n, 2))
+    np.add.at(raw, i, (vol * (rhoj - rhoi))[:, None] * grad)
+    tr = np.trace(mom, axis1=1, axis2=2)
+    ok = (np.linalg.det(mom) > 1e-3 * 0.25 * tr**2) & (tr > 0)
+    inv = np.linalg.inv(np.where(ok[:, None, None], mom, np.eye(2)))
+    return np.where(ok[:, None], np.einsum("nab,nb->na", inv, raw), 0.0)
+
+
+def gradient_form_np(mj, rhoi, rhoj, xij, grad, grad_i, grad_j):
+    """The twin of the gradient form's −V_j (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·∇W_ij over pairs (P,), to add to
+    `molteni_colagrossi_np` (Wendland's exact form) before δ h c0; grad_i, grad_j (P, 2) kg/m⁴."""
+    return -mj / rhoj * np.einsum("pk,pk->p", grad_i + grad_j, grad)
