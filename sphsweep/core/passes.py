@@ -57,6 +57,7 @@ _inverse = correction.inverse
 _isotropic = correction.isotropic
 BULK = correction.BULK
 SURFACE = shifting.SURFACE
+FULL_SUPPORT = density_diffusion.FULL_SUPPORT
 
 
 class PairSwitches(NamedTuple):
@@ -227,9 +228,12 @@ def pair_pass(sw: PairSwitches):
         # (terms/shifting.py). Gathered before the pair loop writes this pass's sums.
         cuts = np.empty(m if shift else 0)
         # δ-SPH's gradient form: the neighbours' renormalised density gradients of the last rate
-        # evaluation (a step behind, so that one pass computes the term: terms/density_diffusion.py).
+        # evaluation (a step behind, so that one pass computes the term: terms/density_diffusion.py),
+        # and 1 for a fluid neighbour whose support was whole at the last force pass (FULL_SUPPORT):
+        # a pair takes the gradients only between two of those, else the hydrostatic difference.
         grxs = np.empty(m if gradient else 0)
         grys = np.empty(m if gradient else 0)
+        gbs = np.empty(m if gradient else 0)
         ms = np.empty(mf)
         prs = np.empty(mf)  # p/ρ²
         pps = np.empty(mf)  # p
@@ -259,8 +263,10 @@ def pair_pass(sw: PairSwitches):
             if shift:
                 cuts[k] = 1.0 if kernel_sums[j] < BULK else 0.0
             if gradient:
-                grxs[k] = f * density_gradient[j, 0]
-                grys[k] = f * density_gradient[j, 1]
+                gb = f * (1.0 if kernel_sums[j] >= FULL_SUPPORT else 0.0)
+                gbs[k] = gb
+                grxs[k] = gb * density_gradient[j, 0]
+                grys[k] = gb * density_gradient[j, 1]
             if accel:
                 ir = 1.0 / r
                 ms[k] = mass[j]
@@ -282,7 +288,7 @@ def pair_pass(sw: PairSwitches):
             rhoi = rhs[k]
             # δ-SPH less the hydrostatic density difference: ρ^H_ij = −hgx dx − hgy dy
             # (terms/density_diffusion.py); 0 without model.delta_hydrostatic.
-            hf = _hydrostatic_factor(rhoi, prm) if hydrostatic else 0.0
+            hf = _hydrostatic_factor(rhoi, prm) if (hydrostatic or gradient) else 0.0
             hgx = hf * gx
             hgy = hf * gy
             if accel:
@@ -292,6 +298,7 @@ def pair_pass(sw: PairSwitches):
             if gradient:
                 grix = grxs[k]
                 griy = grys[k]
+                gbi = gbs[k]
             # gradient: the fluid neighbours' moment and Σ V_j (ρ_j − ρ_i) ∇W_ij, for this
             # evaluation's renormalised density gradient
             fmxx = 0.0
@@ -448,15 +455,20 @@ def pair_pass(sw: PairSwitches):
                             if diffusion:
                                 if hydrostatic:
                                     rj = rhs_[kk] + hgx * dx + hgy * dy
+                                elif gradient:
+                                    # Two full supports: the gradients; else the hydrostatic
+                                    # difference (terms/density_diffusion.py: why).
+                                    both = gbi * gbs[s + kk]
+                                    rj = rhs_[kk] + (1.0 - both) * (hgx * dx + hgy * dy)
                                 else:
                                     rj = rhs_[kk]
                                 dif += _diffusion(fj, vos_[kk], rhoi, rj, gw, r2, eta2, wendland)
                                 if gradient:
                                     vf = fj * vos_[kk]
                                     # −(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·∇W_ij V_j: ψ_ij·∇W_ij is then 0 pair
-                                    # by pair for a linear ρ, wherever the support is cut.
-                                    dif -= vf * gw * ((grix + grxs[s + kk]) * dx
-                                                      + (griy + grys[s + kk]) * dy)
+                                    # by pair for a linear ρ.
+                                    dif -= both * vf * gw * ((grix + grxs[s + kk]) * dx
+                                                             + (griy + grys[s + kk]) * dy)
                                     fmxx_, fmxy_, fmyy_ = _moment(vf, gw, dx, dy)
                                     fmxx += fmxx_
                                     fmxy += fmxy_

@@ -95,9 +95,11 @@ def switches(prm) -> Switches:
             wendland=wendland,
             shifting=prm.shifting > 0.0,
             corrected=corrected,
-            # The divergence alone reads the neighbours' Shepard sums of this pass; shifting has
-            # the pass keep them anyway (one compiled variant fewer for the default).
-            surface=corrected_rate == OPERATORS["divergence"] and not prm.shifting > 0.0,
+            # The divergence alone and δ-SPH's gradient form read the neighbours' Shepard sums of
+            # this pass; shifting has the pass keep them anyway (one compiled variant fewer for
+            # the default).
+            surface=((corrected_rate == OPERATORS["divergence"] or diffusion == DIFFUSION_GRADIENT)
+                     and not prm.shifting > 0.0),
         ),
         # Only what the rate pass computes is on, so that runs that differ in other terms share it.
         rate=PairSwitches(accelerations=False, momentum=False, viscosity=0, av=False, rep=False,

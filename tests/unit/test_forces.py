@@ -147,15 +147,20 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         # fluid at rest under g: −(ρ_i / c_i²) g·x_ij, c_i² = dp/dρ at ρ_i (the EOS's own numbers).
         eps = 1e-6 * prm.rho0
         c2 = (pressure_np(rho_i + eps, prm) - pressure_np(rho_i - eps, prm)) / (2 * eps)
-        rho_h = -(rho_i / c2) * (xij @ np.asarray(g, float)) * (sw.diffusion == DIFFUSION_HYDROSTATIC)
+        # The gradient form: the gradients between two whole supports (st.shepard, the last force
+        # pass's), the hydrostatic difference for every other pair.
+        whole = st.shepard >= density_diffusion.FULL_SUPPORT
+        both = whole[i] & whole[j] & fluid_j if sw.diffusion == DIFFUSION_GRADIENT else np.zeros(len(i), bool)
+        hydrostatic = (sw.diffusion == DIFFUSION_HYDROSTATIC) | ((sw.diffusion == DIFFUSION_GRADIENT) & ~both)
+        rho_h = -(rho_i / c2) * (xij @ np.asarray(g, float)) * hydrostatic
         np.add.at(dif, i[fluid_j], density_diffusion.molteni_colagrossi_np(
             m_j[fluid_j], rho_i[fluid_j], rho_j[fluid_j], xij[fluid_j], grad[fluid_j], prm.h,
             exact=sw.wendland, rho_h=rho_h[fluid_j]))
         if sw.diffusion == DIFFUSION_GRADIENT:
             # less the renormalised density gradients of the last rate evaluation (st.grad_rho)
-            np.add.at(dif, i[fluid_j], density_diffusion.gradient_form_np(
-                m_j[fluid_j], rho_i[fluid_j], rho_j[fluid_j], xij[fluid_j], grad[fluid_j],
-                st.grad_rho[i[fluid_j]], st.grad_rho[j[fluid_j]]))
+            np.add.at(dif, i[both], density_diffusion.gradient_form_np(
+                m_j[both], rho_i[both], rho_j[both], xij[both], grad[both],
+                st.grad_rho[i[both]], st.grad_rho[j[both]]))
         drho += prm.delta * prm.h * prm.c0 * dif
     nnb = np.bincount(i, minlength=st.n)
     grad_c = None
@@ -210,7 +215,8 @@ def fluid_density_gradient(st, domain, prm):
 def test_delta_sph_gradient_form_matches_its_twin():
     """model.delta_gradient in the rate pass (terms/density_diffusion.py) against the twin, in the
     dam's tank with the flow under way: dρ/dt from the gradients it is given (st.grad_rho, the last
-    evaluation's), and the gradients it writes for the next."""
+    evaluation's) between whole supports and the hydrostatic difference elsewhere, and the
+    gradients it writes for the next."""
     st, domain, prm = flowing("dam", 0.25)
     prm = prm._replace(delta_hydrostatic=0.0, delta_gradient=1.0, clamp_pressure=False)
     sw = switches(prm).rate
@@ -222,10 +228,14 @@ def test_delta_sph_gradient_form_matches_its_twin():
     given = fluid_density_gradient(st, domain, prm) * (1 + 0.3 * rng.standard_normal((st.n, 1)))
     given[~fl] = 0.0
     st.grad_rho[:] = given
-    _, want, _, _, _ = twin(st, domain, prm, sw)
-    _, plain, _, _, _ = twin(st, domain, prm, sw._replace(diffusion=1))
+    g = (3.0, -9.0)  # along a slant: both components of the hydrostatic difference
+    _, want, _, _, _ = twin(st, domain, prm, sw, g=g)
+    _, plain, _, _, _ = twin(st, domain, prm, sw._replace(diffusion=1), g=g)
     new = fluid_density_gradient(st, domain, prm)
-    got = compiled_pass(st, domain, prm, sw)
+    # Both kinds of pairs are there: whole supports in the pool, cut ones at its surface.
+    whole = st.shepard[fl] >= density_diffusion.FULL_SUPPORT
+    assert 0.2 < whole.mean() < 0.95, whole.mean()
+    got = compiled_pass(st, domain, prm, sw, g=g)
     np.testing.assert_allclose(got.drho[fl], want[fl], rtol=0, atol=1e-10 * np.abs(want[fl]).max())
     np.testing.assert_allclose(got.grad_rho[fl], new[fl], rtol=0, atol=1e-9 * np.abs(new[fl]).max())
     # The gradients are not nothing: they move dρ/dt by more than the agreement's tolerance.

@@ -32,9 +32,21 @@ its decay-rate error 0.94 % with the ∇²ρ term, 0.15 % with this one, 0.15 % 
 The gradients are those of the last rate evaluation (pa.grad_rho, written by the same pass), so
 that one pair pass computes the term: a step behind, as the step moves ρ by under 1 % of its range.
 Where L_i is not defined (a few scattered neighbours: correction.inverse), ⟨∇ρ⟩_i = 0.
+
+A pair takes the gradients only when both particles' supports were whole at the last force pass
+(Shepard sum ≥ FULL_SUPPORT), and the hydrostatic difference ρ^H_ij otherwise: a column at rest is
+then left alone everywhere, and the gradients are not used where a cut support makes L_i amplify
+the noise of a splash. Measured (the stability map's inviscid dam at 2,000 particles, safety 1,
+c0_factor 5 and 10): the gradients in every pair diverged (compression) at t = 0.71 and 0.91 s, and
+in six of the map's first 34 cells; with them only where the Shepard sum was ≥ correction.BULK
+(0.9), at t = 1.29 and 1.59 s; at ≥ 0.98 both ran to the end, and Taylor–Green (no free surface)
+read the same to 3 digits.
 """
 
 import numpy as np
+
+# The Shepard sum at and above which a support counts as whole for the gradient form (module doc).
+FULL_SUPPORT = 0.98
 
 from ..eos import sound_speed_sq
 from ..jit import jit
