@@ -456,19 +456,26 @@ def pair_pass(sw: PairSwitches):
                                 if hydrostatic:
                                     rj = rhs_[kk] + hgx * dx + hgy * dy
                                 elif gradient:
-                                    # Two full supports: the gradients; else the hydrostatic
+                                    # Two whole supports: the gradients; else the hydrostatic
                                     # difference (terms/density_diffusion.py: why).
                                     both = gbi * gbs[s + kk]
                                     rj = rhs_[kk] + (1.0 - both) * (hgx * dx + hgy * dy)
                                 else:
                                     rj = rhs_[kk]
-                                dif += _diffusion(fj, vos_[kk], rhoi, rj, gw, r2, eta2, wendland)
+                                dif_ij = _diffusion(fj, vos_[kk], rhoi, rj, gw, r2, eta2, wendland)
+                                if gradient:
+                                    # 2 (ρ_j − ρ_i) + (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·x_ij: 0 pair by pair
+                                    # for a linear ρ; limited to between 0 and the difference
+                                    # alone, so that no pair diffuses backwards or more.
+                                    fd = 2.0 * (rj - rhoi)
+                                    ratio = (fd + both * ((grix + grxs[s + kk]) * dx
+                                                          + (griy + grys[s + kk]) * dy)) / (fd if fd != 0.0 else 1.0)
+                                    ratio = ratio if ratio > 0.0 else 0.0
+                                    ratio = ratio if ratio < 1.0 else 1.0
+                                    dif_ij *= ratio
+                                dif += dif_ij
                                 if gradient:
                                     vf = fj * vos_[kk]
-                                    # −(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·∇W_ij V_j: ψ_ij·∇W_ij is then 0 pair
-                                    # by pair for a linear ρ.
-                                    dif -= both * vf * gw * ((grix + grxs[s + kk]) * dx
-                                                             + (griy + grys[s + kk]) * dy)
                                     fmxx_, fmxy_, fmyy_ = _moment(vf, gw, dx, dy)
                                     fmxx += fmxx_
                                     fmxy += fmxy_

@@ -153,14 +153,14 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         both = whole[i] & whole[j] & fluid_j if sw.diffusion == DIFFUSION_GRADIENT else np.zeros(len(i), bool)
         hydrostatic = (sw.diffusion == DIFFUSION_HYDROSTATIC) | ((sw.diffusion == DIFFUSION_GRADIENT) & ~both)
         rho_h = -(rho_i / c2) * (xij @ np.asarray(g, float)) * hydrostatic
-        np.add.at(dif, i[fluid_j], density_diffusion.molteni_colagrossi_np(
-            m_j[fluid_j], rho_i[fluid_j], rho_j[fluid_j], xij[fluid_j], grad[fluid_j], prm.h,
-            exact=sw.wendland, rho_h=rho_h[fluid_j]))
+        pair = density_diffusion.molteni_colagrossi_np(m_j, rho_i, rho_j, xij, grad, prm.h,
+                                                         exact=sw.wendland, rho_h=rho_h)
         if sw.diffusion == DIFFUSION_GRADIENT:
-            # less the renormalised density gradients of the last rate evaluation (st.grad_rho)
-            np.add.at(dif, i[both], density_diffusion.gradient_form_np(
-                m_j[both], rho_i[both], rho_j[both], xij[both], grad[both],
-                st.grad_rho[i[both]], st.grad_rho[j[both]]))
+            # less the renormalised density gradients of the last rate evaluation (st.grad_rho),
+            # limited pair by pair to between 0 and the difference alone
+            pair = pair * density_diffusion.gradient_ratio_np(
+                rho_i, rho_j - rho_h, xij, st.grad_rho[i], st.grad_rho[j], both)
+        np.add.at(dif, i[fluid_j], pair[fluid_j])
         drho += prm.delta * prm.h * prm.c0 * dif
     nnb = np.bincount(i, minlength=st.n)
     grad_c = None

@@ -33,6 +33,13 @@ The gradients are those of the last rate evaluation (pa.grad_rho, written by the
 that one pair pass computes the term: a step behind, as the step moves ρ by under 1 % of its range.
 Where L_i is not defined (a few scattered neighbours: correction.inverse), ⟨∇ρ⟩_i = 0.
 
+The pair's term is limited to between 0 and Molteni & Colagrossi's alone (the ratio of the
+two, clipped to [0, 1]): no pair diffuses backwards, nor more than without the gradients. Measured:
+without the limit the stability map's dam at 2,000 particles, μ = 10 Pa·s, c0_factor 20, safety 1
+diverged (compression, t = 0.67 s) where the rest of the dam's 36 cells held; with it it runs to the
+end, and Taylor–Green's errors move by under 0.1 point (−0.31 / +0.15 / +0.37 % at 25² / 50² / 100²
+before, −0.23 / +0.17 / +0.37 % with it).
+
 A pair takes the gradients only when both particles' supports were whole at the last force pass
 (Shepard sum ≥ FULL_SUPPORT), and the hydrostatic difference ρ^H_ij otherwise: a column at rest is
 then left alone everywhere, and the gradients are not used where a cut support makes L_i amplify
@@ -92,7 +99,11 @@ def renormalised_gradient_np(n, i, mj, rhoi, rhoj, xij, grad):
     return np.where(ok[:, None], np.einsum("nab,nb->na", inv, raw), 0.0)
 
 
-def gradient_form_np(mj, rhoi, rhoj, xij, grad, grad_i, grad_j):
-    """The twin of the gradient form's −V_j (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·∇W_ij over pairs (P,), to add to
-    `molteni_colagrossi_np` (Wendland's exact form) before δ h c0; grad_i, grad_j (P, 2) kg/m⁴."""
-    return -mj / rhoj * np.einsum("pk,pk->p", grad_i + grad_j, grad)
+def gradient_ratio_np(rhoi, rhoj, xij, grad_i, grad_j, both):
+    """The twin of the gradient form's factor on `molteni_colagrossi_np`'s pair over pairs (P,):
+    (2 (ρ_j − ρ_i) + (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·x_ij) / (2 (ρ_j − ρ_i)) where `both` (P,) bool, clipped
+    to [0, 1]; 1 elsewhere. rhoj: ρ_j less ρ^H_ij where it is taken out; grad_i, grad_j (P, 2)."""
+    fd = 2 * (rhoj - rhoi)
+    corr = np.where(both, np.einsum("pk,pk->p", grad_i + grad_j, xij), 0.0)
+    ratio = (fd + corr) / np.where(fd != 0, fd, 1.0)
+    return np.clip(ratio, 0.0, 1.0)
