@@ -27,10 +27,10 @@ wall_repulsion: 0.1         # wall contact force K / c0^2
 av_alpha: 0.02              # Monaghan artificial viscosity alpha
 av_switch: viscous          # none | viscous: the artificial viscosity adds only what the fluid's own viscosity leaves (terms/artificial_viscosity.py)
 delta: 0.1                  # delta-SPH density diffusion
-delta_hydrostatic: true     # delta-SPH leaves the hydrostatic density difference alone (Fourtakis 2019); terms/density_diffusion.py
-delta_gradient: false       # delta-SPH less the renormalised density gradients (Antuono 2010; needs delta_hydrostatic: false); terms/density_diffusion.py
+delta_hydrostatic: false    # delta-SPH leaves the hydrostatic density difference alone (Fourtakis 2019); terms/density_diffusion.py
+delta_gradient: true        # delta-SPH less the renormalised density gradients (Antuono 2010; needs delta_hydrostatic: false); terms/density_diffusion.py
 shifting: 2.0               # particle shifting A (delta+-SPH's 2; 0 = off; terms/shifting.py)
-operators: divergence       # standard | corrected (bulk pressure gradient, divergence, Laplacian) | laplacian (the Laplacian alone) | divergence (the continuity's divergence alone) | divergence_laplacian (both of the last two); terms/correction.py
+operators: divergence_laplacian  # standard | corrected (bulk pressure gradient, divergence, Laplacian) | laplacian (the Laplacian alone) | divergence (the continuity's divergence alone) | divergence_laplacian (both of the last two); terms/correction.py
 no_slip: true               # wall particles carry the mirrored velocity
 wall_damp: 0.0              # clamp_damp only
 floor_damp: 0.0             # clamp_damp only

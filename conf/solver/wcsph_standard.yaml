@@ -9,3 +9,5 @@ defaults:
 model:
   operators: standard
   av_switch: none
+  delta_hydrostatic: true  # delta-SPH as it was then (Molteni & Colagrossi's, less the hydrostatic part)
+  delta_gradient: false

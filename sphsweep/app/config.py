@@ -99,6 +99,10 @@ class ModelConfig(_ModelFields):
             # p = k (ρ − ρ0) with k = 0 is no pressure and no sound speed: nothing limits the step.
             raise ConfigError("model.gas_k", self.gas_k,
                               "a stiffness > 0 with model.eos=ideal_gas (the paper preset's is 0.005)")
+        if self.delta_gradient and self.delta_hydrostatic:
+            raise ConfigError("model.delta_hydrostatic", self.delta_hydrostatic,
+                              "false with model.delta_gradient=true (the gradient form takes the "
+                              "hydrostatic difference out of the pairs that do not take the gradients)")
         if self.integrator == "verlet" and self.density != "continuity":
             raise ConfigError("model.integrator", self.integrator,
                               f"one of {sorted(set(INTEGRATORS) - {'verlet'})} with "

@@ -85,15 +85,19 @@ class Model:
     # Molteni & Colagrossi's term diffuses the column's own density gradient where a kernel support is
     # cut (the floor, the surface), so a tank at rest loses pressure at its floor without end
     # (20 × 20 at h = 2.5 dx: 0.57 % off its column at 4 √(L/g), 3.5 % at 8, 7.7 % at 16; with
-    # this, 2.2–2.6 %, steady; at 3 dx 0.65–0.82 %). On, since the stability map holds 108 of 108 cells with 150 backstop catches against
-    # 1,100, Fig. 1's bulk density error is unchanged and it costs 3–4 % per particle-step
-    # (docs/accuracy.md, "δ-SPH and the tank at rest").
-    delta_hydrostatic: bool = True
+    # this, 2.2–2.6 %, steady; at 3 dx 0.65–0.82 %). The default from df83e2a to 2026-12-24 (the
+    # stability map held 108 of 108 cells with 150 backstop catches against 1,100, Fig. 1's bulk
+    # density error unchanged, 3–4 % per particle-step; docs/accuracy.md, "δ-SPH and the tank at
+    # rest"); delta_gradient (below) now takes the hydrostatic difference out of the pairs that do
+    # not take the gradients, and this must be false beside it (+solver=wcsph_divergence: on).
+    delta_hydrostatic: bool = False
     # δ-SPH's gradient form (Antuono, Colagrossi, Marrone & Molteni 2010; terms/density_diffusion.py):
     # ψ_ij less the particles' renormalised density gradients, so that the term vanishes for a
     # linear density (a column at rest, wherever the support is cut: delta_hydrostatic then has
-    # nothing to do and must be false) and is of higher order for a smooth one.
-    delta_gradient: bool = False
+    # nothing to do and must be false) and is of higher order for a smooth one. The default since
+    # 2026-12-24, with divergence_laplacian (below; docs/accuracy.md, "δ-SPH's gradient form by
+    # default"; +solver=wcsph_divergence: the default before, with delta_hydrostatic).
+    delta_gradient: bool = True
     # Particle shifting's A in D = A ĥ |v|max dt (2 is δ+-SPH's, Sun et al. 2017; terms/shifting.py).
     # On, since the ladders (docs/accuracy.md, "Particle shifting on by default") improve with it on
     # every scene but Poiseuille (+1.6 % at 40 across): hydrostatic 1.19 → 0.61 % at 20 × 20,
@@ -114,7 +118,11 @@ class Model:
     # 108 at safety ≤ 1 once it is also kept away from a cut support (terms/correction.py; each
     # variant before lost one inviscid cell of the 108)
     # (docs/accuracy.md, "The corrected divergence by default"; +solver=wcsph_standard: the standard).
-    operators: str = "divergence"
+    # divergence_laplacian (the divergence and Morris's Laplacian corrected) is the default since
+    # 2026-12-24, with δ-SPH's gradient form (above): the exact Laplacian had exposed the ∇²ρ
+    # term's dissipation of Taylor–Green's energy, which Morris's 1.6 % viscosity shortfall had
+    # hidden (docs/accuracy.md, "δ-SPH's gradient form by default").
+    operators: str = "divergence_laplacian"
     no_slip: bool = True
     wall_damp: float = 0.0
     floor_damp: float = 0.0
@@ -183,6 +191,7 @@ MODELS: dict[str, Model] = {
         wall_repulsion=0.0,
         delta=0.0,
         delta_hydrostatic=False,  # no δ-SPH
+        delta_gradient=False,
         shifting=0.0,  # the report moves particles only by their velocity
         wall_damp=0.09,  # Table 1
         floor_damp=0.05,  # Table 1

@@ -9,8 +9,8 @@ On the periodic square [0, L]² (L = the model's length scale) with speed U = `s
     p = −¼ ρ0 U² e^{2bt} (cos(4πx/L) + cos(4πy/L))
 
 so max|u| decays as e^{bt} and the kinetic energy as e^{2bt} = e^{−16π² t/Re} (t in L/U). No
-gravity. The particles start on a square lattice (or, with `jitter`, each moved off its site by up
-to ± jitter · dx, seeded) with the exact velocity and the exact pressure
+gravity. The particles start off a square lattice, each moved off its site by up to ± jitter · dx
+(0.1 by default, seeded; 0: the lattice itself) with the exact velocity and the exact pressure
 (their density from the model's inverse EOS, their mass ρ dx² so each holds one lattice cell).
 The flow is closed and has no free surface, so the pressure clamp p ≥ 0 (a free-surface measure
 against tensile clumping, models.py) would cut off the vortex cores' negative pressure: the scene
@@ -49,8 +49,11 @@ class TaylorGreenParameters:
     output_every: float = 0.02  # / (L/U)
     # Start off the lattice: each particle moved by up to ± jitter · dx along x and along y
     # (uniform, seeded, so a run is reproducible), the fields set at the moved positions; 0: the
-    # square lattice. 0 ≤ jitter < 0.5.
-    jitter: float = 0.0
+    # square lattice. 0 ≤ jitter < 0.5. 0.1 by default since 2026-12-24: from the lattice itself the
+    # strained lattice breaks up at the stagnation points at t = 0.1–0.2 L/U and loses ~5 % of the
+    # kinetic energy at every resolution (docs/accuracy.md, "δ-SPH's gradient form by default"),
+    # a property of that one arrangement, not of the scheme.
+    jitter: float = 0.1
     seed: int = 1  # the jitter's random seed
 
     def check(self) -> None:

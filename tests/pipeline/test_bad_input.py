@@ -35,6 +35,8 @@ CASES = [
     (["model.density=summation"], "model.integrator='verlet' is not allowed; allowed: one of ['leapfrog', "
                                   "'paper', 'symplectic_euler'] with model.density=summation"),
     (["model=paper", "model.integrator=verlet"], "model.integrator='verlet' is not allowed"),
+    (["model.delta_hydrostatic=true"], "model.delta_hydrostatic=True is not allowed; allowed: false with "
+                                       "model.delta_gradient=true"),
     # Values that ran and crashed (MemoryError, OverflowError, SystemError, ENAMETOOLONG) or ran
     # something else than asked (2 particles) on ebc35c3: refused before any compute.
     (["scenario.spacing=1e-4"], "scenario.spacing=0.0001 is not allowed; allowed: a case of at most"),

@@ -2,7 +2,8 @@
 linear fields and a viscous Laplacian exact for quadratic ones, on any particle arrangement;
 model.operators = "laplacian" corrects the Laplacian alone (the momentum-form pressure gradient
 and the continuity's divergence stay standard, so nothing here acts at an impact but viscosity);
-model.operators = "divergence" (wcsph's default since 2026-12-22) the continuity's divergence alone,
+model.operators = "divergence" (wcsph's default from 2026-12-22; "divergence_laplacian", the default
+since 2026-12-24, corrects Morris's Laplacian beside it) the continuity's divergence alone,
 
     (∇·v)_i = tr(M_i⁻¹ Σ_j V_j (v_j − v_i) ⊗ ∇W_ij)           (exact for a linear velocity)
 

@@ -71,7 +71,8 @@ def molteni_colagrossi(fj, vol, rhoi, rhoj, gw, r2, eta2, wendland):
 @jit(inline="always")
 def hydrostatic_factor(rhoi, prm):
     """ρ_i / c_i² (s²/m²): ρ^H_ij = −(ρ_i / c_i²) (g·x_ij) (module docstring). The pass calls it
-    only when compiled with model.delta_hydrostatic (passes.DIFFUSION_HYDROSTATIC)."""
+    only when compiled with model.delta_hydrostatic or model.delta_gradient (passes.DIFFUSION_HYDROSTATIC,
+    DIFFUSION_GRADIENT: the pairs that do not take the gradients)."""
     return rhoi / sound_speed_sq(rhoi, prm)
 
 
