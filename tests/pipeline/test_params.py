@@ -68,7 +68,9 @@ def test_wall_repulsion_from_the_command_line(hydra_conf):
 def test_every_model_field_from_the_command_line(hydra_conf, name):
     value = other_value(getattr(MODELS["wcsph"], name))
     key = "viscosity_form" if name == "viscosity" else name
-    got = getattr(run("+scenario=dam", arg(f"model.{key}", value)).model, name)
+    # delta_hydrostatic=true needs the gradient form off (refused beside it: test_bad_input.py).
+    extra = ["model.delta_gradient=false"] if name == "delta_hydrostatic" else []
+    got = getattr(run("+scenario=dam", arg(f"model.{key}", value), *extra).model, name)
     assert got == value
 
 

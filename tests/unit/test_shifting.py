@@ -13,15 +13,18 @@ from sphsweep.scenes import get_scene
 def taylor_green(shifting, n=2500):
     """The kinetic-energy decay-rate error of taylor_green (Re = 100, 1 L/U) at n particles, for
     wcsph with the standard divergence and artificial viscosity (+solver=wcsph_standard) and
-    model.shifting."""
-    return vortex(get_model("wcsph").with_(operators="standard", av_switch="none", shifting=shifting), n)[1]
+    model.shifting, from the lattice (where these were measured)."""
+    model = get_model("wcsph").with_(operators="standard", av_switch="none", shifting=shifting,
+                                     delta_hydrostatic=True, delta_gradient=False)
+    return vortex(model, n, jitter=0.0)[1]
 
 
-def vortex(model, n):
+def vortex(model, n, **scene):
     """(case, kinetic-energy decay-rate error) of taylor_green (Re = 100, 1 L/U) for model at n
-    particles."""
-    scene = get_scene("taylor_green")
-    case = scene.build(model, scene.default_viscosity(model, n_particles=n), n_particles=n)
+    particles (scene: the scene's parameters, its defaults otherwise)."""
+    scene_ = get_scene("taylor_green")
+    p = dict(n_particles=n, **scene)
+    case = scene_.build(model, scene_.default_viscosity(model, **p), **p)
     s = Solver(case.particles, case.domain, case.params, case.emitters)
     times, records = [], []
 
@@ -45,13 +48,13 @@ def test_shifting_brings_the_vortex_decay_closer_to_the_exact_one():
 
 
 def test_the_default_meets_the_vortex_decay_target():
-    # wcsph's default (model.operators=divergence, model.av_switch=viscous): with the continuity's
-    # divergence corrected the box's mean pressure no longer rises on the strained arrangement, and
-    # without the artificial term's 7.5 % of extra viscosity the vortex decays within 0.86 % of the
-    # exact rate at 50 × 50 (measured; the standard divergence with the whole term 0.85, issue 15's
-    # target 2 %). 1.2 % holds the measured level; the divergence alone (α whole) gives 4.5 %, the
-    # standard divergence with the share 79 %.
+    # wcsph's default (model.operators=divergence_laplacian, model.delta_gradient, model.av_switch=
+    # viscous) from the scene's start (± 0.1 dx): the vortex decays within 0.17 % of the exact rate
+    # at 50 × 50 (measured 2026-12-24; issue 15's target 2 %). The divergence corrected alone with
+    # Molteni & Colagrossi's δ-SPH less ρ^H (the default until then) read 1.21 % from that start, the
+    # corrected Laplacian with that δ-SPH 0.94 % (its ∇²ρ term dissipates the vortex's energy).
+    # 0.5 % holds the measured level and fails both.
     case, err = vortex(get_model("wcsph"), 2500)
     # the artificial term is off: this viscosity is 13 × its ν_AV
     assert case.params.av_alpha == 0.0
-    assert err < 0.012, err
+    assert err < 0.005, err

@@ -18,7 +18,7 @@ def build(**kw):
 
 
 def test_jitter_moves_each_particle_within_its_bound_and_sets_the_exact_fields():
-    lattice, moved = build(), build(jitter=0.2)
+    lattice, moved = build(jitter=0.0), build(jitter=0.2)
     dx, L, U, b = (lattice.info[k] for k in ("dx", "L", "speed", "decay_b"))
     shift = moved.particles.x - lattice.particles.x
     # Uniform in ±0.2 dx on each axis: bounded, and using most of the bound.
