@@ -63,7 +63,9 @@ def test_periodic_length_below_three_h_is_refused():
 # The tanks' walls are 3 L tall and mostly dry (measured: about 60 % of the dam's wall particles left
 # out at 400 particles); the channel's walls are a few rows thick, 17 % of them out of reach; the hydrostatic tank's are
 # wet up to the water line.
-@pytest.mark.parametrize("scene, mu, dry", [("dam", 0.25, 0.3), ("poiseuille", 300.0, 0.1),
+# The channel's case compiles the periodic variant (45 s of the default run on a cold cache): slow.
+@pytest.mark.parametrize("scene, mu, dry", [("dam", 0.25, 0.3),
+                                            pytest.param("poiseuille", 300.0, 0.1, marks=pytest.mark.slow),
                                             ("hydrostatic", 0.25, 0.1)])
 def test_the_wet_grid_drops_only_walls_no_fluid_reaches(scene, mu, dry):
     """build_wet_grid leaves out exactly the wall particles with no fluid within their stencil (none

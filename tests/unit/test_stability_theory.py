@@ -126,7 +126,11 @@ def test_periodic_box_grows_where_the_theory_says(integrator):
     n, c0 = 32, 10.0
     dx = 1.0 / n
     # The energy guard is off: the seeded noise is the only energy, and growing it is the point.
-    model = get_model("wcsph").with_(timestep="fixed", guard_energy=0.0, integrator=integrator)
+    # δ-SPH as the analysis models it, Molteni & Colagrossi's ∇²ρ: it has no term for the gradient
+    # form (wcsph's default since 2026-12-24), with which leapfrog's noise at half this edge grew
+    # ×19 in 2000 steps (measured; verlet's died away as here).
+    model = get_model("wcsph").with_(timestep="fixed", guard_energy=0.0, integrator=integrator,
+                                     delta_gradient=False, delta_hydrostatic=True)
     h = model.h_over_dx * dx
     edge = linear_step_limit(kernel=model.kernel, h=h, dx=dx, volume=dx * dx, c=c0, nu=0.0,
                              integrator=integrator, density="continuity", pressure="momentum",
