@@ -57,6 +57,7 @@ FULL_SUPPORT = 0.98
 
 from ..eos import sound_speed_sq
 from ..jit import jit
+from .correction import moment_np
 
 
 @jit(inline="always")
@@ -91,7 +92,7 @@ def renormalised_gradient_np(n, i, mj, rhoi, rhoj, xij, grad):
     L_i is not defined (det ≤ 10⁻³ tr²/4, as correction.inverse)."""
     vol = mj / rhoj
     mom = np.zeros((n, 2, 2))
-    np.add.at(mom, i, vol[:, None, None] * np.einsum("pa,pb->pab", grad, -xij))
+    np.add.at(mom, i, moment_np(mj, rhoj, xij, grad))
     raw = np.zeros((n, 2))
     np.add.at(raw, i, (vol * (rhoj - rhoi))[:, None] * grad)
     tr = np.trace(mom, axis1=1, axis2=2)
