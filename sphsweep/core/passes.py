@@ -462,25 +462,33 @@ def pair_pass(sw: PairSwitches):
                                     rj = rhs_[kk] + (1.0 - both) * (hgx * dx + hgy * dy)
                                 else:
                                     rj = rhs_[kk]
-                                dif_ij = _diffusion(fj, vos_[kk], rhoi, rj, gw, r2, eta2, wendland)
                                 if gradient:
                                     # 2 (ρ_j − ρ_i) + (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·x_ij: 0 pair by pair
                                     # for a linear ρ; limited to between 0 and the difference
-                                    # alone, so that no pair diffuses backwards or more.
+                                    # alone, so that no pair diffuses backwards or more. The
+                                    # term is linear in ρ_j − ρ_i, so the limit is a clip of
+                                    # this to [min(0, fd), max(0, fd)], with no division.
                                     fd = 2.0 * (rj - rhoi)
-                                    ratio = (fd + both * ((grix + grxs[s + kk]) * dx
-                                                          + (griy + grys[s + kk]) * dy)) / (fd if fd != 0.0 else 1.0)
-                                    ratio = ratio if ratio > 0.0 else 0.0
-                                    ratio = ratio if ratio < 1.0 else 1.0
-                                    dif_ij *= ratio
-                                dif += dif_ij
+                                    ft = fd + both * ((grix + grxs[s + kk]) * dx
+                                                      + (griy + grys[s + kk]) * dy)
+                                    lo = fd if fd < 0.0 else 0.0
+                                    hi = fd if fd > 0.0 else 0.0
+                                    ft = ft if ft > lo else lo
+                                    ft = ft if ft < hi else hi
+                                    rj = rhoi + 0.5 * ft
+                                dif += _diffusion(fj, vos_[kk], rhoi, rj, gw, r2, eta2, wendland)
                                 if gradient:
-                                    vf = fj * vos_[kk]
-                                    fmxx_, fmxy_, fmyy_ = _moment(vf, gw, dx, dy)
-                                    fmxx += fmxx_
-                                    fmxy += fmxy_
-                                    fmyy += fmyy_
-                                    dr = vf * (rhs_[kk] - rhoi) * gw
+                                    if corrected:
+                                        # the fluid's share of M_i's sum (written once)
+                                        fmxx += fj * mxx_
+                                        fmxy += fj * mxy_
+                                        fmyy += fj * myy_
+                                    else:
+                                        fmxx_, fmxy_, fmyy_ = _moment(fj * vos_[kk], gw, dx, dy)
+                                        fmxx += fmxx_
+                                        fmxy += fmxy_
+                                        fmyy += fmyy_
+                                    dr = fj * vos_[kk] * (rhs_[kk] - rhoi) * gw
                                     rgx += dr * dx
                                     rgy += dr * dy
             full = True
