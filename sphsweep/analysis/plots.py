@@ -8,6 +8,7 @@ what it ran only."""
 
 import itertools
 import math
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -573,7 +574,9 @@ def validation_figures(sweep, folder: Path) -> list[Path]:
         ax.plot([], [], "k-", label="start-up series at t ν/L² = 0.02, 0.05, 0.1, 0.2 and the end")
         title = "Poiseuille flow: velocity profiles"
         if off:
-            title += f" ({len(off)} case(s) off scale, > 1.3 u_max: " + "; ".join(off) + ")"
+            # Wrapped to the axes' width: a sweep's labels are long and would run off the figure.
+            title += "\n" + textwrap.fill(f"{len(off)} case(s) off scale, > 1.3 u_max: " + "; ".join(off),
+                                          width=80)
         ax.set(xlabel="velocity u / u_max (–)", ylabel="height y / L (–)", title=title, xlim=(0, 1.3))
         ax.title.set_fontsize(9)
         made.append(_finish(fig, ax, folder / "validation_poiseuille.png"))
