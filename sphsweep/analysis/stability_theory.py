@@ -18,7 +18,10 @@ reached at safety = 1 by construction; the linear analysis says how much margin 
 
 Notes: the linear analysis ignores walls, the free surface, gravity, the pressure clamp and the
 flow; artificial viscosity, which acts only on approaching pairs, is counted at half its strength.
-It is a prediction to compare with, not a guarantee.
+δ-SPH's gradient form is modelled as the core runs it on a full support (the renormalised density
+gradients of the rate evaluation before, so one more state per mode), less its per-pair limit (a
+clip, not linear); the corrected divergence (model.operators) is modelled, the corrected Laplacian
+and particle shifting are not. It is a prediction to compare with, not a guarantee.
 """
 
 import math
@@ -29,6 +32,9 @@ import numpy as np
 from ..core.eos import sound_speed
 from ..core.kernels import get_kernel
 from ..core.timestep import limits_py
+
+# model.operators whose continuity equation takes the corrected divergence (terms/correction.py).
+CORRECTED_DIVERGENCE = ("corrected", "divergence", "divergence_laplacian")
 
 
 @lru_cache(maxsize=64)
@@ -64,6 +70,12 @@ def lattice_operators(kernel: str, h: float, dx: float, volume: float, nk: int =
         L(k)   = Σ V ∇²W_visc(r) (1 − cos k·x_ij)   (m⁻²)  Müller viscosity: λ_v = νL
         A(k)   = Σ V |x_ij·∇W_ij| (ê·x_ij)²/r² /(r² + 0.01ĥ²) (1 − cos k·x_ij),
                  ê = G/|G|: Monaghan's artificial viscosity on the longitudinal mode, λ = α c ĥ A
+        P      = −Σ V ∇W_ij ⊗ x_ij   (2, 2; 1)  the moment a corrected operator inverts (I exactly
+                 for a consistent sum): the corrected divergence's symbol is P⁻¹G
+        Dg(k)  = −(P⁻¹G)·Q, Q = Σ V |x_ij·∇W_ij|/r² x_ij sin k·x_ij   (m⁻²)  δ-SPH's gradient form:
+                 ψ_ij = 2(ρ_j − ρ_i) − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·x_ji with ⟨∇ρ⟩ = −i P⁻¹G ρ̂ for a plane wave,
+                 so dρ/dt = δhc(−2D ρ + Dg ρ_lag), ρ_lag the density the gradients were taken from;
+                 Dg → 2D as k → 0 (the form is exact for a linear density)
     Each is an array over the wave vectors `k` (K, 2) of (0, π/dx]².
     """
     y, r, grad, grad_rho, k, ker = _lattice(kernel, float(h), float(dx), nk)
@@ -81,37 +93,52 @@ def lattice_operators(kernel: str, h: float, dx: float, volume: float, nk: int =
     e = np.where(gn[:, None] > 0, g / np.where(gn > 0, gn, 1.0)[:, None], 0.0)
     proj = (e @ y.T) ** 2 / (r * r)
     A = volume * ((one_c * proj) @ (xdw / (r * r + 0.01 * hs * hs)))
-    return dict(k=k, G=g, G_rho=g_rho, S=S, D=D, L=L, A=A)
+    P = -volume * (grad.T @ y)
+    q = xdw / (r * r) if ker.shape == "wendland" else xdw / (r * r + 0.01 * hs * hs)
+    Q = volume * (s @ (q[:, None] * y))
+    Dg = -(np.linalg.solve(P, g.T).T * Q).sum(1)
+    return dict(k=k, G=g, G_rho=g_rho, S=S, D=D, L=L, A=A, P=P, Dg=Dg)
 
 
-def _amplification(integrator: str, density: str, dt: float, om2, lam_v, lam_rho):
+def _amplification(integrator: str, density: str, dt: float, om2, lam_v, lam_rho, lam_lag=None):
     """Amplification matrices (K, n, n) of one step for each mode.
 
-    om2: ω² (s⁻²), lam_v: velocity damping rate (s⁻¹), lam_rho: density damping rate (s⁻¹).
+    om2: ω² (s⁻²), lam_v: velocity damping rate (s⁻¹), lam_rho: density damping rate (s⁻¹),
+    lam_lag: the rate (s⁻¹) at which the density of the rate evaluation before enters dr/dt
+    (δ-SPH's gradient form, whose gradients are a step behind; None: no such term).
     continuity, leapfrog (ρ integrated beside v): state (v, r = ρc/ρ0, stored a, stored dr/dt);
     verlet: (v, r, stored a); both with
-    dv/dt = iω r − λ_v v and dr/dt = iω v − λ_ρ r; summation: state (ξ, v, stored a), a = −ω²ξ − λ_v v.
+    dv/dt = iω r − λ_v v and dr/dt = iω v − λ_ρ r (+ λ_lag r_lag, r_lag one more state: the r the
+    last rate evaluation saw); summation: state (ξ, v, stored a), a = −ω²ξ − λ_v v.
     """
     om = np.sqrt(om2).astype(complex)
     n_k = om.shape[0]
+    lag = lam_lag is not None
+    if lag and density != "continuity":
+        return None
     if integrator == "leapfrog" and density == "continuity":
-        n = 4
+        n = 5 if lag else 4
 
         def step(u):
-            v, r, a, d = u
+            v, r, a, d = u[:4]
             vh, rh = v + 0.5 * dt * a, r + 0.5 * dt * d
             a2, d2 = 1j * om * rh - lam_v * vh, 1j * om * vh - lam_rho * rh
-            return [vh + 0.5 * dt * a2, rh + 0.5 * dt * d2, a2, d2]
+            if lag:
+                d2 = d2 + lam_lag * u[4]
+            return [vh + 0.5 * dt * a2, rh + 0.5 * dt * d2, a2, d2] + ([rh] if lag else [])
     elif integrator == "verlet" and density == "continuity":
         # ρ updated from the half-step v before the force (its δ-SPH term at the old ρ).
-        n = 3
+        n = 4 if lag else 3
 
         def step(u):
-            v, r, a = u
+            v, r, a = u[:3]
             vh = v + 0.5 * dt * a
-            r2 = r + dt * (1j * om * vh - lam_rho * r)
+            dr = 1j * om * vh - lam_rho * r
+            if lag:
+                dr = dr + lam_lag * u[3]
+            r2 = r + dt * dr
             a2 = 1j * om * r2 - lam_v * vh
-            return [vh + 0.5 * dt * a2, r2, a2]
+            return [vh + 0.5 * dt * a2, r2, a2] + ([r] if lag else [])
     elif integrator == "leapfrog" and density == "summation":
         n = 3
 
@@ -122,11 +149,14 @@ def _amplification(integrator: str, density: str, dt: float, om2, lam_v, lam_rho
             a2 = -om2 * x2 - lam_v * vh
             return [x2, vh + 0.5 * dt * a2, a2]
     elif integrator == "symplectic_euler" and density == "continuity":
-        n = 2
+        n = 3 if lag else 2
 
         def step(u):
-            v, r = u
-            return [v + dt * (1j * om * r - lam_v * v), r + dt * (1j * om * v - lam_rho * r)]
+            v, r = u[:2]
+            dr = 1j * om * v - lam_rho * r
+            if lag:
+                dr = dr + lam_lag * u[2]
+            return [v + dt * (1j * om * r - lam_v * v), r + dt * dr] + ([r] if lag else [])
     elif integrator == "symplectic_euler" and density == "summation":
         n = 2
 
@@ -156,7 +186,8 @@ def _amplification(integrator: str, density: str, dt: float, om2, lam_v, lam_rho
 @lru_cache(maxsize=4096)
 def linear_step_limit(*, kernel: str, h: float, dx: float, volume: float, c: float, nu: float,
                       integrator: str, density: str, pressure: str, viscosity: str, delta: float,
-                      av_alpha: float, nk: int = 16, tol: float = 1e-3) -> float:
+                      av_alpha: float, delta_gradient: bool = False, corrected_divergence: bool = False,
+                      nk: int = 16, tol: float = 1e-3) -> float:
     """The largest fixed step dt (s) for which every mode's amplification stays ≤ 1 + tol.
 
     tol = 1e-3: a mode that grows by less than a factor e in 1000 steps counts as stable (runs
@@ -166,7 +197,9 @@ def linear_step_limit(*, kernel: str, h: float, dx: float, volume: float, c: flo
     the time-step factor share one analysis.
 
     c (m/s): the EOS's sound speed at rest (Tait c0; the ideal gas's √k); nu (m²/s): μ/ρ0, 0 for
-    no viscous term. 0.0 means no step is stable (the scheme grows at any dt), inf that none
+    no viscous term. delta_gradient: δ-SPH's gradient form (model.delta_gradient) instead of
+    Molteni & Colagrossi's term; corrected_divergence: the continuity equation's divergence
+    corrected (model.operators divergence, divergence_laplacian or corrected). 0.0 means no step is stable (the scheme grows at any dt), inf that none
     failed up to 100 h/c; NaN for an integrator/density pairing this analysis does not model.
 
     Notes: leapfrog with continuity density kicks ρ beside v, which makes it forward Euler for the
@@ -178,7 +211,9 @@ def linear_step_limit(*, kernel: str, h: float, dx: float, volume: float, c: flo
     factor = 0.5 if pressure == "muller" else 1.0
     g = ops["G"]
     if density == "continuity":
-        om2 = factor * c * c * (g * g).sum(1)
+        # The divergence's symbol P⁻¹G (corrected) or G beside the pressure gradient's G.
+        div = np.linalg.solve(ops["P"], g.T).T if corrected_divergence else g
+        om2 = factor * c * c * np.maximum((g * div).sum(1), 0.0)
     else:
         om2 = factor * c * c * np.maximum((g * ops["G_rho"]).sum(1), 0.0)
     lam_v = np.zeros_like(om2)
@@ -188,12 +223,13 @@ def linear_step_limit(*, kernel: str, h: float, dx: float, volume: float, c: flo
         lam_v = lam_v + nu * ops["L"]
     lam_v = lam_v + 0.5 * av_alpha * c * 0.5 * h * ops["A"]
     lam_rho = 2.0 * delta * h * c * ops["D"] if density == "continuity" else np.zeros_like(om2)
+    lam_lag = delta * h * c * ops["Dg"] if delta_gradient and delta > 0 else None
 
     def stable(dt):
-        m = _amplification(integrator, density, dt, om2, lam_v, lam_rho)
+        m = _amplification(integrator, density, dt, om2, lam_v, lam_rho, lam_lag)
         return np.abs(np.linalg.eigvals(m)).max() <= 1.0 + tol
 
-    if _amplification(integrator, density, 1.0, om2, lam_v, lam_rho) is None:
+    if _amplification(integrator, density, 1.0, om2, lam_v, lam_rho, lam_lag) is None:
         return math.nan
     scale = min(h / c if c > 0 else math.inf, h * h / nu if nu > 0 else math.inf)
     lo, hi = 1e-6 * scale, 100.0 * scale
@@ -230,7 +266,9 @@ def predict(model, prm, info: dict) -> dict:
     dt_lin = linear_step_limit(
         kernel=model.kernel, h=prm.h, dx=prm.dx, volume=float(info["mass"]) / prm.rho0, c=c,
         nu=nu, integrator=model.integrator, density=model.density, pressure=model.pressure,
-        viscosity=model.viscosity, delta=model.delta, av_alpha=model.av_alpha)
+        viscosity=model.viscosity, delta=model.delta, av_alpha=model.av_alpha,
+        delta_gradient=bool(model.delta_gradient) and model.density == "continuity",
+        corrected_divergence=model.density == "continuity" and model.operators in CORRECTED_DIVERGENCE)
     adaptive = model.timestep == "adaptive"
     step0 = model.safety * dt0 if adaptive else prm.dt
     return dict(

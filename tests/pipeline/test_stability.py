@@ -83,20 +83,21 @@ def test_far_past_the_limit_diverges_with_a_reason_and_a_time(stress):
         # Stopped within a few steps (~75 make the run at safety 1), at a time inside the run.
         assert 0 < int(cell["steps"]) < 20
         assert 0.0 < float(cell["t_diverged_scaled"]) < 0.3
-        # The linear analysis predicts it: the `verlet` edge at rest lies at 5.5 × PySPH's CFL
-        # step (δ-SPH's explicit diffusion sets it), 1.375 × wcsph's (four times PySPH's), so a
-        # step 8× wcsph's is 5.8× the edge.
-        assert float(cell["step_over_linear"]) == pytest.approx(8.0 / 1.375, rel=0.05)
+        # The linear analysis predicts it: the `verlet` edge at rest lies at 1.21 × wcsph's CFL
+        # step (δ-SPH's gradient form, whose lagged gradients lower it from 1.34 with Molteni &
+        # Colagrossi's term alone; μ = 10 Pa·s moves it by 0.4 %), so a step 8× wcsph's is 6.6×
+        # the edge.
+        assert float(cell["step_over_linear"]) == pytest.approx(8.0 / 1.21, rel=0.01)
         assert float(cell["predicted_stable"]) == 0.0
     good = m.sel(scenario="dam", model="wcsph", model_safety=1.0)
     assert (good["status_class"].values == 0).all()
     # Measured edge per column: stable up to 1, first divergence at 8.
     assert (m["safety_stable_max"].values == 1.0).all()
     assert (m["safety_diverged_min"].values == 8.0).all()
-    # The predicted edge at rest, 5.5 × PySPH's limits (leapfrog's was 1.0), 1.375 × wcsph's CFL
-    # step, and the flow's speed in the CFL limit raises it by 1 + 1/c0_factor = 1.1.
+    # The predicted edge at rest, 1.21 × wcsph's CFL step (4.85 × PySPH's), and the flow's speed in
+    # the CFL limit raises it by 1 + 1/c0_factor = 1.1.
     edge = m["safety_edge_rest"].sel(model_safety=1.0).values
-    assert ((edge > 1.28) & (edge < 1.5)).all()
+    assert ((edge > 1.2) & (edge < 1.22)).all()
     np.testing.assert_allclose(m["safety_edge_flow"].sel(model_safety=1.0).values / edge, 1.1,
                                rtol=1e-9)
     assert "dam/wcsph: 2 stable, 2 diverged, 0 failed of 4" in m.attrs["summary"]

@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from sphsweep.analysis.stability_theory import lattice_operators, linear_step_limit, predict
+from sphsweep.analysis.stability_theory import (CORRECTED_DIVERGENCE, lattice_operators, linear_step_limit,
+                                                predict)
 from sphsweep.core.timestep import limits_py
 
 # A lattice of unit spacing, unit sound speed: dt comes out in units of dx/c.
@@ -78,6 +79,23 @@ def test_continuity_verlet_holds_to_omega_dt_2(kernel):
     assert linear_step_limit(**base, delta=0.1, av_alpha=0.02) / cfl_step > 4.0
 
 
+def test_gradient_form_cancels_the_diffusion_of_smooth_modes_only():
+    # δ-SPH's gradient form vanishes for a linear density: for a plane wave its lagged term Dg
+    # cancels Molteni & Colagrossi's 2D to second order in k dx, while the lattice's shortest mode,
+    # k = (π, π)/dx, has a renormalised gradient of 0 and keeps all of 2D.
+    ops = lattice_operators("wendland2d", 3.0, 1.0, 1.0, nk=64)
+    k, ratio = ops["k"], ops["Dg"] / (2.0 * ops["D"])
+    k1 = math.pi / 64
+    on_axis = lambda n: int(np.argmin(np.abs(k[:, 0] - n * k1) + np.abs(k[:, 1])))  # noqa: E731
+    e1, e2 = 1.0 - ratio[on_axis(1)], 1.0 - ratio[on_axis(2)]
+    assert 0.0 < e1 < 2e-3  # 1.2e-3 at k dx = π/64 (computed)
+    assert math.log2(e2 / e1) == pytest.approx(2.0, abs=0.05)
+    corner = int(np.argmax(k.sum(1)))
+    assert abs(ratio[corner]) < 1e-12 and ops["D"][corner] > 0
+    # The corrected divergence's moment: the Wendland gradient's sum, 0.9974 of the exact at 3 dx.
+    assert ops["P"] == pytest.approx(0.9974 * np.eye(2), abs=5e-5)
+
+
 @pytest.mark.parametrize("name, mu", [("wcsph", 10.0), ("wcsph", 0.0), ("paper", 1.0)])
 def test_predicted_limits_are_the_time_steps_own(name, mu):
     # predict takes the CFL, viscous and force limits from core/timestep.py, the one place they
@@ -114,37 +132,15 @@ def test_predicted_limits_are_the_time_steps_own(name, mu):
 def test_periodic_box_grows_where_the_theory_says(integrator):
     """A periodic box of wcsph fluid at rest (no gravity), seeded with velocities of 1e-6 c0: at half
     the predicted edge the noise dies away, at twice it grows by orders of magnitude within 2000
-    steps (measured: ×0.3 and ×10³ by step 1000, then the compression guard)."""
-    import numba
+    steps. wcsph's δ-SPH is the gradient form, whose lagged gradients the analysis models: leapfrog's
+    edge with it is 0.33 of the edge with Molteni & Colagrossi's term (at half of which its noise
+    grew ×19). Measured (python -m sphsweep.bench.periodic_box): leapfrog ×0.43 and ×5,110,
+    verlet ×0.056 and diverged."""
+    from sphsweep.bench.periodic_box import box_model, edge, growth
 
-    from sphsweep.core.models import get_model, params
-    from sphsweep.core.solver import Solver
-    from sphsweep.core.state import FLUID, Domain
-    from sphsweep.scenes.base import block, lattice
-
-    numba.set_num_threads(1)
-    n, c0 = 32, 10.0
-    dx = 1.0 / n
-    # The energy guard is off: the seeded noise is the only energy, and growing it is the point.
-    # δ-SPH as the analysis models it, Molteni & Colagrossi's ∇²ρ: it has no term for the gradient
-    # form (wcsph's default since 2026-12-24), with which leapfrog's noise at half this edge grew
-    # ×19 in 2000 steps (measured; verlet's died away as here).
-    model = get_model("wcsph").with_(timestep="fixed", guard_energy=0.0, integrator=integrator,
-                                     delta_gradient=False, delta_hydrostatic=True)
-    h = model.h_over_dx * dx
-    edge = linear_step_limit(kernel=model.kernel, h=h, dx=dx, volume=dx * dx, c=c0, nu=0.0,
-                             integrator=integrator, density="continuity", pressure="momentum",
-                             viscosity="morris", delta=model.delta, av_alpha=model.av_alpha)
-    growth = {}
-    for factor in (0.5, 2.0):
-        dom = Domain(0.0, 1.0, 0.0, 1.0, True, True)
-        prm = params(model.with_(dt=factor * edge), dx=dx, mu=0.0, domain=dom, expected_speed=1.0,
-                     c0=c0, gravity=(0.0, 0.0))
-        v = 1e-6 * c0 * np.random.default_rng(1).standard_normal((n * n, 2))
-        s = Solver(block(lattice(0, 1, 0, 1, dx), FLUID, model.rho0, model.rho0 * dx * dx, v=v),
-                   dom, prm)
-        v0 = np.abs(s.state.v).max()
-        s.advance_to(math.inf, max_steps=2000)
-        growth[factor] = (np.abs(s.state.v).max() / v0) if not s.finished else math.inf
-    assert growth[0.5] < 10.0, growth
-    assert growth[2.0] > 1e3, growth
+    model = box_model(integrator)  # wcsph's δ-SPH: the gradient form
+    assert model.delta_gradient and model.operators in CORRECTED_DIVERGENCE  # what is modelled
+    dt = edge(model)
+    grown = {f: growth(model, f * dt) for f in (0.5, 2.0)}
+    assert grown[0.5] < 10.0, grown
+    assert grown[2.0] > 1e3, grown
