@@ -60,9 +60,22 @@ def _model_fields():
     return out
 
 
-# leapfrog's and symplectic Euler's linear edge with ρ kicked beside V: 1.01 × PySPH's CFL number
-# 0.125 with the Wendland kernel, δ-SPH and the artificial viscosity (docs/stability.md).
-KICK_DRIFT_CFL_EDGE = 1.01 * 0.125
+@functools.lru_cache(maxsize=256)
+def linear_cfl_edge(kernel: str, h_over_dx: float, integrator: str, pressure: str, delta: float,
+                    av_alpha: float, delta_gradient: bool, operators: str) -> float:
+    """The linear (von Neumann) stability edge of wcsph's scheme (continuity density) as a CFL
+    number dt·c/h: the inviscid fluid on a lattice at rest, analysis/stability_theory.py. With the
+    Wendland kernel at h = 3 dx, δ = 0.1 and α = 0.02: verlet 0.606 (δ-SPH's gradient form) and
+    0.669 (Molteni & Colagrossi's); leapfrog and symplectic Euler 0.0404 and 0.122
+    (docs/stability.md, "The linear analysis with δ-SPH's gradient form"). inf where no step up
+    to 100 h/c grows, nan for a pairing the analysis does not model."""
+    from ..analysis.stability_theory import CORRECTED_DIVERGENCE, linear_step_limit
+
+    dt = linear_step_limit(kernel=kernel, h=float(h_over_dx), dx=1.0, volume=1.0, c=1.0, nu=0.0,
+                           integrator=integrator, density="continuity", pressure=pressure,
+                           viscosity="morris", delta=delta, av_alpha=av_alpha,
+                           delta_gradient=delta_gradient, corrected_divergence=operators in CORRECTED_DIVERGENCE)
+    return dt / float(h_over_dx)
 
 _ModelFields = make_dataclass("_ModelFields", _model_fields())
 
@@ -107,15 +120,18 @@ class ModelConfig(_ModelFields):
             raise ConfigError("model.integrator", self.integrator,
                               f"one of {sorted(set(INTEGRATORS) - {'verlet'})} with "
                               f"model.density={self.density} (verlet integrates the continuity density)")
-        edge = KICK_DRIFT_CFL_EDGE
-        if (self.integrator in ("leapfrog", "symplectic_euler") and self.timestep == "adaptive"
-                and self.eos == "tait" and self.cfl * self.safety > edge):
-            # A warning, not a refusal: the stability map runs such cases on purpose.
-            logging.getLogger("sphsweep").warning(
-                "model.cfl=%g × model.safety=%g with model.integrator=%s is past its linear "
-                "stability edge, CFL %g (docs/stability.md; wcsph's %g is verlet's): "
-                "+solver=wcsph_%s sets model.cfl=0.125", self.cfl, self.safety, self.integrator,
-                edge, MODELS["wcsph"].cfl, "leapfrog" if self.integrator == "leapfrog" else "symplectic")
+        if self.timestep == "adaptive" and self.eos == "tait" and self.density == "continuity":
+            edge = linear_cfl_edge(self.kernel, self.h_over_dx, self.integrator, self.pressure,
+                                   self.delta, self.av_alpha, self.delta_gradient, self.operators)
+            if self.cfl * self.safety > edge:
+                # A warning, not a refusal: the stability map runs such cases on purpose.
+                hint = ("; +solver=wcsph_%s sets a step within it" % (
+                    "leapfrog" if self.integrator == "leapfrog" else "symplectic")
+                    if self.integrator in ("leapfrog", "symplectic_euler") else "")
+                logging.getLogger("sphsweep").warning(
+                    "model.cfl=%g × model.safety=%g with model.integrator=%s and model.delta_gradient=%s "
+                    "is past its linear stability edge, CFL %.3g (docs/stability.md)%s",
+                    self.cfl, self.safety, self.integrator, str(self.delta_gradient).lower(), edge, hint)
 
     def build(self) -> Model:
         """The core `Model` these values describe (the preset's notes kept)."""

@@ -138,8 +138,10 @@ class Model:
     # accuracy-ladder error at 0.5 is within 2.7 % of its value at 0.375 (8 of 18 lower) and a
     # wall bounce creates no energy. 0.625 passes the ladders too, but its bounce gains and it
     # sits at 0.97 of the smallest predicted linear edge.
-    # leapfrog and symplectic_euler need 0.125 (their edge is 1.01 × it;
-    # conf/solver/wcsph_leapfrog.yaml sets it, app/config.py warns).
+    # verlet's linear edge with δ-SPH's gradient form is CFL 0.606 (1.21 × this). leapfrog and
+    # symplectic_euler need Molteni & Colagrossi's δ-SPH and CFL 0.12 (their edge 0.122; with the
+    # gradient form 0.040: conf/solver/wcsph_leapfrog.yaml sets both, app/config.py warns past an
+    # edge; docs/stability.md, "The linear analysis with δ-SPH's gradient form").
     cfl: float = 0.5
     visc_number: float = 0.03125
     force_number: float = 0.177

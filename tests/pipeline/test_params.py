@@ -109,14 +109,26 @@ def test_scenario_files_hold_no_values(path):
     assert set(yaml.safe_load(path.read_text())) == {"defaults"}
 
 
-def test_leapfrog_past_its_edge_is_warned_not_refused(hydra_conf, caplog):
-    # wcsph's CFL number 0.5 is verlet's; leapfrog's edge is 1.01 × 0.125 (docs/stability.md).
+def test_a_step_past_the_linear_edge_is_warned_not_refused(hydra_conf, caplog):
+    # wcsph's CFL number 0.5 is verlet's. leapfrog's linear edge is CFL 0.122 with Molteni &
+    # Colagrossi's δ-SPH and 0.040 with the gradient form (wcsph's default), verlet's 0.606 with it
+    # (analysis/stability_theory.py; docs/stability.md).
     with caplog.at_level("WARNING", logger="sphsweep"):
         cfg = run("+scenario=dam", "model.integrator=leapfrog")
     assert cfg.model.integrator == "leapfrog" and cfg.model.cfl == 0.5
-    assert "past its linear stability edge" in caplog.text and "+solver=wcsph_leapfrog" in caplog.text
+    assert "past its linear stability edge, CFL 0.0404" in caplog.text
+    assert "+solver=wcsph_leapfrog" in caplog.text
     caplog.clear()
     with caplog.at_level("WARNING", logger="sphsweep"):
-        assert run("+scenario=dam", "+solver=wcsph_leapfrog").model.cfl == 0.125
+        cfg = run("+scenario=dam", "+solver=wcsph_leapfrog")
+        assert cfg.model.cfl == 0.12 and not cfg.model.delta_gradient and cfg.model.delta_hydrostatic
+        cfg = run("+scenario=dam", "+solver=wcsph_symplectic")
+        assert cfg.model.cfl == 0.12 and not cfg.model.delta_gradient
         run("+scenario=dam")
+        run("+scenario=dam", "model.safety=1.15")  # verlet: 0.575 < 0.606
     assert "stability edge" not in caplog.text
+    # The stability map's first failures above safety 1 (four cells at 1.25, docs/stability.md)
+    # lie past verlet's edge: warned.
+    with caplog.at_level("WARNING", logger="sphsweep"):
+        run("+scenario=dam", "model.safety=1.25")
+    assert "past its linear stability edge, CFL 0.606" in caplog.text
