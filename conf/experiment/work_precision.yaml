@@ -14,7 +14,7 @@ hydra:
       +scenario: martin_moyce,taylor_green,hydrostatic
       # 6,400 (python -m sphsweep.bench.work_precision --full) is 7/8 of the full grid's run time.
       scenario.n_particles: 100,400,1600
-      +solver: wcsph,wcsph_standard,wcsph_safety05,wcsph_safety2,wcsph_spiky,wcsph_muller_pressure,wcsph_leapfrog,wcsph_symplectic,wcsph_h25,wcsph_noshift,wcsph_laplacian,wcsph_corrected,paper,paper_safety05,paper_report3d
+      +solver: wcsph,wcsph_divergence,wcsph_standard,wcsph_safety05,wcsph_safety2,wcsph_spiky,wcsph_muller_pressure,wcsph_leapfrog,wcsph_symplectic,wcsph_h25,wcsph_noshift,wcsph_laplacian,wcsph_corrected,paper,paper_safety05,paper_report3d
 recording: false
 progress: false
 snapshots: 1

@@ -18,7 +18,7 @@ from .accuracy import TARGETS
 
 # The dataset's order along scene and solver (conf/experiment/work_precision.yaml's sweep).
 SCENES = ("martin_moyce", "taylor_green", "hydrostatic")
-SOLVERS = ("wcsph", "wcsph_standard", "wcsph_safety05", "wcsph_safety2", "wcsph_spiky",
+SOLVERS = ("wcsph", "wcsph_divergence", "wcsph_standard", "wcsph_safety05", "wcsph_safety2", "wcsph_spiky",
            "wcsph_muller_pressure", "wcsph_leapfrog", "wcsph_symplectic", "wcsph_h25", "wcsph_noshift", "wcsph_laplacian",
            "wcsph_corrected", "paper", "paper_safety05", "paper_report3d")
 
@@ -137,12 +137,14 @@ def default_axes() -> tuple:
     of the sweep that change one of them (conf/solver/)."""
     m = get_model("wcsph")
     shifting = "off" if m.shifting == 0 else f"A = {m.shifting:g}"
+    delta = ("gradient form" if m.delta_gradient else
+             "less the hydrostatic part" if m.delta_hydrostatic else "Molteni & Colagrossi's")
     return (
         (f"step: safety {m.safety:g} (CFL number {m.cfl:g})", ("wcsph_safety05", "wcsph_safety2")),
         (f"integrator: {m.integrator}", ("wcsph_leapfrog", "wcsph_symplectic")),
         (f"h/dx: {m.h_over_dx:g}", ("wcsph_h25",)),
-        (f"operators: {m.operators}, artificial viscosity: {m.av_switch}",
-         ("wcsph_standard", "wcsph_laplacian", "wcsph_corrected")),
+        (f"operators: {m.operators}, δ-SPH: {delta}, artificial viscosity: {m.av_switch}",
+         ("wcsph_divergence", "wcsph_standard", "wcsph_laplacian", "wcsph_corrected")),
         (f"shifting: {shifting}", ("wcsph_noshift",)),
     )
 
