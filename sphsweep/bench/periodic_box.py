@@ -7,8 +7,8 @@ An n × n lattice (32 × 32 by default) in a periodic unit box, no gravity, no w
 surface, velocities seeded with Gaussian noise of 10⁻⁶ c0 (c0 = 10 m/s), stepped 2,000 fixed steps
 of factor × the predicted edge `dt_linear` (analysis/stability_theory.py) of the scheme; the
 energy guard is off, since the seeded noise is the only energy and growing it is the point.
-Prints, and appends to --out as JSON lines, the largest speed's growth over the run (inf: the run
-diverged) for each integrator, each δ-SPH form (the gradient form, wcsph's default, and Molteni &
+Prints, and appends to --out as JSON lines, the largest speed's growth over the run (inf, null in
+the JSON: the run diverged) for each integrator, each δ-SPH form (the gradient form, wcsph's default, and Molteni &
 Colagrossi's less the hydrostatic difference) and each factor, and at the integrator's own CFL
 step (0.5 for verlet, PySPH's 0.125 for the kick-drift schemes). Below 1 the noise decays, far
 above 1 the mode the analysis found grows (docs/stability.md, "The linear analysis with δ-SPH's
@@ -84,9 +84,11 @@ def main(argv=None) -> None:
                   + f"  (the last: its CFL {CFL_STEPS[integrator]} step)", flush=True)
             if a.out:
                 with a.out.open("a") as fh:
+                    # growth null: the run diverged (strict JSON has no infinity).
                     fh.write(json.dumps(dict(integrator=integrator, delta_gradient=gradient, n=a.n,
                                              steps=a.steps, edge_cfl=dt_lin * C0 / h, own_factor=own,
-                                             growth={str(f): g for f, g in grown.items()})) + "\n")
+                                             growth={str(f): g if math.isfinite(g) else None
+                                                     for f, g in grown.items()})) + "\n")
 
 
 if __name__ == "__main__":

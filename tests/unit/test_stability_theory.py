@@ -144,3 +144,23 @@ def test_periodic_box_grows_where_the_theory_says(integrator):
     grown = {f: growth(model, f * dt) for f in (0.5, 2.0)}
     assert grown[0.5] < 10.0, grown
     assert grown[2.0] > 1e3, grown
+
+
+@pytest.mark.slow
+def test_periodic_box_command_writes_what_it_measured(tmp_path):
+    """`python -m sphsweep.bench.periodic_box` on a 16 × 16 box, 300 steps, verlet with both δ-SPH
+    forms: each line holds its scheme's edge (CFL 0.606 and 0.668, as the analysis gives them) and
+    the noise's growth, dying away at half the edge (×0.24 and ×0.23, measured) and diverging at
+    twice it (null)."""
+    import json
+
+    from sphsweep.bench.periodic_box import main
+
+    out = tmp_path / "box.jsonl"
+    main(["--n", "16", "--steps", "300", "--integrators", "verlet", "--factors", "0.5", "2",
+          "--out", str(out)])
+    rows = {r["delta_gradient"]: r for r in map(json.loads, out.read_text().splitlines())}
+    assert rows[True]["edge_cfl"] == pytest.approx(0.6062, rel=1e-3)
+    assert rows[False]["edge_cfl"] == pytest.approx(0.6684, rel=1e-3)
+    for r in rows.values():
+        assert r["growth"]["0.5"] < 0.5 and r["growth"]["2.0"] is None, r
