@@ -71,7 +71,8 @@ def lattice_operators(kernel: str, h: float, dx: float, volume: float, nk: int =
         A(k)   = Σ V |x_ij·∇W_ij| (ê·x_ij)²/r² /(r² + 0.01ĥ²) (1 − cos k·x_ij),
                  ê = G/|G|: Monaghan's artificial viscosity on the longitudinal mode, λ = α c ĥ A
         P      = −Σ V ∇W_ij ⊗ x_ij   (2, 2; 1)  the moment a corrected operator inverts (I exactly
-                 for a consistent sum): the corrected divergence's symbol is P⁻¹G
+                 for a consistent sum)
+        G_div  = P⁻¹G   (m⁻¹)  the corrected divergence's symbol
         Dg(k)  = −(P⁻¹G)·Q, Q = Σ V |x_ij·∇W_ij|/r² x_ij sin k·x_ij   (m⁻²)  δ-SPH's gradient form:
                  ψ_ij = 2(ρ_j − ρ_i) − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·x_ji with ⟨∇ρ⟩ = −i P⁻¹G ρ̂ for a plane wave,
                  so dρ/dt = δhc(−2D ρ + Dg ρ_lag), ρ_lag the density the gradients were taken from;
@@ -96,8 +97,9 @@ def lattice_operators(kernel: str, h: float, dx: float, volume: float, nk: int =
     P = -volume * (grad.T @ y)
     q = xdw / (r * r) if ker.shape == "wendland" else xdw / (r * r + 0.01 * hs * hs)
     Q = volume * (s @ (q[:, None] * y))
-    Dg = -(np.linalg.solve(P, g.T).T * Q).sum(1)
-    return dict(k=k, G=g, G_rho=g_rho, S=S, D=D, L=L, A=A, P=P, Dg=Dg)
+    g_div = np.linalg.solve(P, g.T).T
+    Dg = -(g_div * Q).sum(1)
+    return dict(k=k, G=g, G_rho=g_rho, S=S, D=D, L=L, A=A, P=P, G_div=g_div, Dg=Dg)
 
 
 def _amplification(integrator: str, density: str, dt: float, om2, lam_v, lam_rho, lam_lag=None):
@@ -212,7 +214,7 @@ def linear_step_limit(*, kernel: str, h: float, dx: float, volume: float, c: flo
     g = ops["G"]
     if density == "continuity":
         # The divergence's symbol P⁻¹G (corrected) or G beside the pressure gradient's G.
-        div = np.linalg.solve(ops["P"], g.T).T if corrected_divergence else g
+        div = ops["G_div"] if corrected_divergence else g
         om2 = factor * c * c * np.maximum((g * div).sum(1), 0.0)
     else:
         om2 = factor * c * c * np.maximum((g * ops["G_rho"]).sum(1), 0.0)
@@ -243,6 +245,18 @@ def linear_step_limit(*, kernel: str, h: float, dx: float, volume: float, c: flo
     return lo
 
 
+def model_step_limit(model, *, h: float, dx: float, volume: float, c: float, nu: float) -> float:
+    """`linear_step_limit` of the core `Model`'s scheme: its kernel, integrator, density, pressure
+    and viscosity forms, δ-SPH (its gradient form, with continuity density) and artificial viscosity,
+    and whether its continuity equation takes the corrected divergence (model.operators)."""
+    continuity = model.density == "continuity"
+    return linear_step_limit(
+        kernel=model.kernel, h=h, dx=dx, volume=volume, c=c, nu=nu, integrator=model.integrator,
+        density=model.density, pressure=model.pressure, viscosity=model.viscosity, delta=model.delta,
+        av_alpha=model.av_alpha, delta_gradient=bool(model.delta_gradient) and continuity,
+        corrected_divergence=continuity and model.operators in CORRECTED_DIVERGENCE)
+
+
 def predict(model, prm, info: dict) -> dict:
     """The predicted limits of one case: its core `Model`, `Params` and the scene's info dict
     (`mass` per particle, `expected_speed`, `time_scale`).
@@ -263,12 +277,8 @@ def predict(model, prm, info: dict) -> dict:
     limits = {"cfl": rest["dt_cfl"], "viscous": rest["dt_visc"], "force": rest["dt_force"]}
     dt0 = min(limits.values())
     dt_flow = min(flow.values())
-    dt_lin = linear_step_limit(
-        kernel=model.kernel, h=prm.h, dx=prm.dx, volume=float(info["mass"]) / prm.rho0, c=c,
-        nu=nu, integrator=model.integrator, density=model.density, pressure=model.pressure,
-        viscosity=model.viscosity, delta=model.delta, av_alpha=model.av_alpha,
-        delta_gradient=bool(model.delta_gradient) and model.density == "continuity",
-        corrected_divergence=model.density == "continuity" and model.operators in CORRECTED_DIVERGENCE)
+    dt_lin = model_step_limit(model, h=prm.h, dx=prm.dx, volume=float(info["mass"]) / prm.rho0, c=c,
+                              nu=nu)
     adaptive = model.timestep == "adaptive"
     step0 = model.safety * dt0 if adaptive else prm.dt
     return dict(

@@ -69,13 +69,14 @@ def linear_cfl_edge(kernel: str, h_over_dx: float, integrator: str, pressure: st
     0.669 (Molteni & Colagrossi's); leapfrog and symplectic Euler 0.0404 and 0.122
     (docs/stability.md, "The linear analysis with δ-SPH's gradient form"). inf where no step up
     to 100 h/c grows, nan for a pairing the analysis does not model."""
-    from ..analysis.stability_theory import CORRECTED_DIVERGENCE, linear_step_limit
+    from ..analysis.stability_theory import model_step_limit
 
-    dt = linear_step_limit(kernel=kernel, h=float(h_over_dx), dx=1.0, volume=1.0, c=1.0, nu=0.0,
-                           integrator=integrator, density="continuity", pressure=pressure,
-                           viscosity="morris", delta=delta, av_alpha=av_alpha,
-                           delta_gradient=delta_gradient, corrected_divergence=operators in CORRECTED_DIVERGENCE)
-    return dt / float(h_over_dx)
+    # Only the fields the analysis reads; cached on them, so that a sweep over the others (the
+    # stability map's 216 cases) analyses once.
+    model = MODELS["wcsph"].with_(kernel=kernel, h_over_dx=float(h_over_dx), integrator=integrator,
+                                  density="continuity", pressure=pressure, delta=delta,
+                                  av_alpha=av_alpha, delta_gradient=delta_gradient, operators=operators)
+    return model_step_limit(model, h=float(h_over_dx), dx=1.0, volume=1.0, c=1.0, nu=0.0) / float(h_over_dx)
 
 _ModelFields = make_dataclass("_ModelFields", _model_fields())
 

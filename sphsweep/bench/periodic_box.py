@@ -23,7 +23,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from ..analysis.stability_theory import CORRECTED_DIVERGENCE, linear_step_limit
+from ..analysis.stability_theory import model_step_limit
 from ..core.models import get_model, params
 from ..core.solver import Solver
 from ..core.state import FLUID, Domain
@@ -42,11 +42,7 @@ def box_model(integrator: str, delta_gradient: bool = True):
 def edge(model, n: int = 32) -> float:
     """The predicted edge dt_linear (s) of `model` in the box of n × n."""
     dx = 1.0 / n
-    return linear_step_limit(kernel=model.kernel, h=model.h_over_dx * dx, dx=dx, volume=dx * dx, c=C0,
-                             nu=0.0, integrator=model.integrator, density=model.density,
-                             pressure=model.pressure, viscosity=model.viscosity, delta=model.delta,
-                             av_alpha=model.av_alpha, delta_gradient=model.delta_gradient,
-                             corrected_divergence=model.operators in CORRECTED_DIVERGENCE)
+    return model_step_limit(model, h=model.h_over_dx * dx, dx=dx, volume=dx * dx, c=C0, nu=0.0)
 
 
 def growth(model, dt: float, n: int = 32, steps: int = 2000, seed: int = 1) -> float:
