@@ -144,15 +144,17 @@ def twin(st, domain, prm, sw: PairSwitches, g=(0.0, 0.0)):
         dif = np.zeros(st.n)
         fluid_j = ~wall_j
         # Compiled with model.delta_hydrostatic (diffusion 2), less the density difference of
-        # fluid at rest under g: −(ρ_i / c_i²) g·x_ij, c_i² = dp/dρ at ρ_i (the EOS's own numbers).
+        # fluid at rest under g: −(ρ_i / c_i²) g·x_ij, c_i² = dp/dρ at ρ_i (the EOS's own numbers),
+        # both at ρ0 for fluid thinner than that.
         eps = 1e-6 * prm.rho0
-        c2 = (pressure_np(rho_i + eps, prm) - pressure_np(rho_i - eps, prm)) / (2 * eps)
+        rho_e = np.maximum(rho_i, prm.rho0)
+        c2 = (pressure_np(rho_e + eps, prm) - pressure_np(rho_e - eps, prm)) / (2 * eps)
         # The gradient form: the gradients between two whole supports (st.shepard, the last force
         # pass's), the hydrostatic difference for every other pair.
         whole = st.shepard >= density_diffusion.FULL_SUPPORT
         both = whole[i] & whole[j] & fluid_j if sw.diffusion == DIFFUSION_GRADIENT else np.zeros(len(i), bool)
         hydrostatic = (sw.diffusion == DIFFUSION_HYDROSTATIC) | ((sw.diffusion == DIFFUSION_GRADIENT) & ~both)
-        rho_h = -(rho_i / c2) * (xij @ np.asarray(g, float)) * hydrostatic
+        rho_h = -(rho_e / c2) * (xij @ np.asarray(g, float)) * hydrostatic
         pair = density_diffusion.molteni_colagrossi_np(m_j, rho_i, rho_j, xij, grad, prm.h,
                                                          exact=sw.wendland, rho_h=rho_h)
         if sw.diffusion == DIFFUSION_GRADIENT:
@@ -201,6 +203,20 @@ def test_delta_sph_less_its_hydrostatic_part_matches_its_twin():
     np.testing.assert_allclose(got.drho[fl], want[fl], rtol=0, atol=1e-10 * np.abs(want[fl]).max())
     # The correction is not nothing: it moves dρ/dt by more than the agreement's tolerance.
     assert np.abs(want[fl] - plain[fl]).max() > 1e-4 * np.abs(want[fl]).max()
+
+
+def test_hydrostatic_difference_is_taken_at_rho0_in_thinned_fluid():
+    """ρ^H's factor ρ/c² (terms/density_diffusion.hydrostatic_factor) against Tait's formula: at
+    and above ρ0 it is (ρ0/c0²)(ρ/ρ0)^(2−γ), the compressed column's; below, ρ0/c0², where the
+    formula's (ρ/ρ0)^(2−γ) would grow ×412 at 0.3 ρ0 (and had thinned a falling stream's tail
+    until its density blew up: the function's docstring)."""
+    prm = params(get_model("wcsph"), dx=0.02, mu=0.0, domain=BOX, expected_speed=1.0)
+    at_rest = prm.rho0 / prm.c0**2
+    for ratio in (1.0, 1.01, 1.05):
+        want = at_rest * ratio ** (2.0 - prm.gamma)
+        assert density_diffusion.hydrostatic_factor(ratio * prm.rho0, prm) == pytest.approx(want, rel=1e-12)
+    for ratio in (0.999, 0.9, 0.3, 1e-3):
+        assert density_diffusion.hydrostatic_factor(ratio * prm.rho0, prm) == pytest.approx(at_rest, rel=1e-12)
 
 
 def fluid_density_gradient(st, domain, prm):

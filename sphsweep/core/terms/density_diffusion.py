@@ -8,7 +8,8 @@ form is used; with Müller's spiky, whose ∇W/r is singular there, r² + 0.01 �
 
 ρ^H_ij (model.delta_hydrostatic; 0 without it): the density difference ρ_j − ρ_i of fluid at rest
 under gravity g, −ρ_i (g·x_ij) / c_i² to first order in x_ij = x_i − x_j (dρ = dp / c², dp =
-−ρ g·x_ij), c_i the EOS's sound speed at ρ_i (Tait: c0 (ρ_i/ρ0)^((γ−1)/2); ideal gas: √k). Why:
+−ρ g·x_ij), c_i the EOS's sound speed at ρ_i (Tait: c0 (ρ_i/ρ0)^((γ−1)/2); ideal gas: √k), both
+taken at ρ0 where ρ_i < ρ0 (`hydrostatic_factor`: why). Why:
 Molteni & Colagrossi's ψ is a Laplacian of ρ, zero for the column's linear density in a full
 support but not where the support is cut (the floor, whose walls are no neighbours here, and the
 surface), so it diffuses the hydrostatic gradient away and a tank at rest loses pressure at its
@@ -71,10 +72,20 @@ def molteni_colagrossi(fj, vol, rhoi, rhoj, gw, r2, eta2, wendland):
 
 @jit(inline="always")
 def hydrostatic_factor(rhoi, prm):
-    """ρ_i / c_i² (s²/m²): ρ^H_ij = −(ρ_i / c_i²) (g·x_ij) (module docstring). The pass calls it
-    only when compiled with model.delta_hydrostatic or model.delta_gradient (passes.DIFFUSION_HYDROSTATIC,
-    DIFFUSION_GRADIENT: the pairs that do not take the gradients)."""
-    return rhoi / sound_speed_sq(rhoi, prm)
+    """ρ_i / c_i² (s²/m²): ρ^H_ij = −(ρ_i / c_i²) (g·x_ij) (module docstring), taken at ρ0 for fluid
+    thinner than ρ0. The pass calls it only when compiled with model.delta_hydrostatic or
+    model.delta_gradient (passes.DIFFUSION_HYDROSTATIC, DIFFUSION_GRADIENT: the pairs that do not
+    take the gradients).
+
+    Why the floor at ρ0: Tait's ρ/c² = (ρ0/c0²)(ρ/ρ0)^(2−γ) grows without bound as fluid thins
+    (×412 at 0.3 ρ0), and thinned fluid (a stream's detaching tail, spray; 0.3–0.5 ρ0 under the
+    continuity form) is no column at rest. The unbounded factor fed itself: a thinner particle got
+    a larger "hydrostatic" difference, whose diffusion thinned it further, until its density left
+    the compression guard in one step (the single stream with +solver=wcsph_leapfrog and
+    model.clamp_pressure=true: (ρ − ρ0)/ρ0 from +0.02 to 1e8 between t = 1.510 and 1.516 s, at a
+    particle of the tail with 2 neighbours). A compressed column (ρ ≥ ρ0) is unchanged."""
+    r = rhoi if rhoi > prm.rho0 else prm.rho0
+    return r / sound_speed_sq(r, prm)
 
 
 def molteni_colagrossi_np(mj, rhoi, rhoj, xij, grad, h, exact, rho_h=0.0):
