@@ -13,6 +13,13 @@ model:
   # (docs/stability.md, "The linear analysis with delta-SPH's gradient form").
   delta_gradient: false
   delta_hydrostatic: true
+  # The pressure clamp p >= 0 (wcsph's default has none since f3c230c): without it every Fig. 1
+  # case diverges under a kick-drift scheme (the streams by t = 0.08-0.26 s, the dams at 0.52-0.76 s;
+  # tension in the thinned stream, which the scheme's forward-Euler acoustic pair does not hold);
+  # with it, and delta-SPH's hydrostatic difference taken at rho0 in thinned fluid (dabd302), all
+  # six complete (2026-12-25, docs/stability.md "The kick-drift presets on Fig. 1"). Taylor-Green
+  # turns it off itself (a closed flow).
+  clamp_pressure: true
   # PySPH's CFL number is 0.125; wcsph's 0.5 is verlet's. The linear edge here is CFL 0.122
   # (h = 3 dx, Wendland, delta = 0.1, alpha = 0.02), so 0.12 is within it.
   # At 0.125 (before 2026-12-25), without the pressure clamp

@@ -122,8 +122,9 @@ def test_a_step_past_the_linear_edge_is_warned_not_refused(hydra_conf, caplog):
     with caplog.at_level("WARNING", logger="sphsweep"):
         cfg = run("+scenario=dam", "+solver=wcsph_leapfrog")
         assert cfg.model.cfl == 0.12 and not cfg.model.delta_gradient and cfg.model.delta_hydrostatic
+        assert cfg.model.clamp_pressure
         cfg = run("+scenario=dam", "+solver=wcsph_symplectic")
-        assert cfg.model.cfl == 0.12 and not cfg.model.delta_gradient
+        assert cfg.model.cfl == 0.12 and not cfg.model.delta_gradient and cfg.model.clamp_pressure
         run("+scenario=dam")
         run("+scenario=dam", "model.safety=1.15")  # verlet: 0.575 < 0.606
     assert "stability edge" not in caplog.text
