@@ -1,7 +1,7 @@
 """Long runs (slow): the wcsph dam break settles to rest and stays there for more than 10 collapse
 times without its kinetic energy creeping up; the streams keep pooling and no particle escapes.
 
-About 17 s each on one core (300 particles, 50 √(L/g)).
+About 17–20 s each on one core (300 particles, 50–60 √(L/g)).
 """
 
 import math
@@ -99,7 +99,11 @@ def test_dam_settles_and_stays_at_rest_for_ten_collapse_times():
 
 @pytest.mark.parametrize("scene", ["single_stream", "multi_stream"])
 def test_streams_keep_pooling_and_nothing_escapes(scene):
-    r = long_run(scene, 50.0)
+    # 60 √(L/g): when the sloshing pool falls below REST is chaotic. Measured for multi_stream with
+    # the particles re-sorted every 7 / 13 / 20 / 31 steps (round-off apart, the same physics):
+    # 44.2 / 39.4 / 46.3 / 41.7 √(L/g) at dabd302, 41.8 / 41.8 / 39.5 / 41.7 at e2dbdc8; at 50 the
+    # 10 √(L/g) at rest asked below held for one ordering in four at either commit.
+    r = long_run(scene, 60.0)
     assert r["status"] == "completed", r["reason"]
     n = r["n"]
     # Pooling: the active count never drops and every particle is poured (in ~4 √(L/g); the
@@ -112,8 +116,8 @@ def test_streams_keep_pooling_and_nothing_escapes(scene):
     # (measured: 0.03–0.18 dx at the impacts).
     assert r["excursion"].max() < 0.5, r["excursion"].max()
     # The pool comes to rest (measured: by 28.3 and 37.9 √(L/g) at CFL 0.5, 25.8 and 37.5 at
-    # 0.375, 25.5 and 35.4 without shifting, 20–27 with the pressure clamp)
-    # and stays there, for the last 10 √(L/g) at least, with no creep.
+    # 0.375, 25.5 and 35.4 without shifting, 20–27 with the pressure clamp; multi_stream 39.4–46.3
+    # today, above) and stays there, for the last 10 √(L/g) at least, with no creep.
     t_rest = settled(r)
     assert r["t"][-1] - t_rest >= 10.0, t_rest
     no_creep(r, t_rest)
